@@ -1,0 +1,185 @@
+//! Project tasks: `cargo xtask setup | demo | test`.
+//!
+//! - `setup` installs what the project needs on a fresh machine: missing Debian packages (when
+//!   run as root), `.venv/` with the pinned Python peers of `tests/python/requirements.txt`, and
+//!   the `libmujoco.so` link that mujoco-rs builds against. Idempotent; a no-op when done.
+//! - `demo` runs the main job and prints its summary.
+//! - `test` runs every test: all crates' cargo tests (optimized) and the pytest suite.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+/// Debian packages the build and tests need: libclang for the `fmi` crate's bindgen,
+/// pkg-config and fontconfig for the plots, a font to label them.
+const DEBIAN_PACKAGES: &[&str] = &[
+    "libclang-dev",
+    "pkg-config",
+    "libfontconfig1-dev",
+    "fonts-dejavu-core",
+];
+
+const REQUIREMENTS: &str = "tests/python/requirements.txt";
+/// Where the `libmujoco.so` link lives; `.cargo/config.toml` points mujoco-rs here.
+const MUJOCO_LINK_DIR: &str = ".venv/mujoco/lib";
+
+type Result<T = ()> = std::result::Result<T, String>;
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("setup") => setup(),
+        Some("demo") => setup().and_then(|()| demo(&args[1..])),
+        Some("test") => setup().and_then(|()| test(&args[1..])),
+        _ => Err("usage: cargo xtask <setup | demo | test>".into()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("xtask: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask/ has a parent")
+        .to_path_buf()
+}
+
+fn run(command: &mut Command) -> Result {
+    let status = command
+        .current_dir(root())
+        .status()
+        .map_err(|e| format!("cannot start {command:?}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("{command:?} failed ({status})"))
+    }
+}
+
+fn setup() -> Result {
+    install_debian_packages()?;
+    build_venv()?;
+    link_mujoco()
+}
+
+fn is_root() -> bool {
+    Command::new("id")
+        .arg("-u")
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
+        .unwrap_or(false)
+}
+
+fn is_installed(package: &str) -> bool {
+    Command::new("dpkg-query")
+        .args(["-W", "-f=${Status}", package])
+        .output()
+        .map(|o| String::from_utf8_lossy(&o.stdout).contains("install ok installed"))
+        .unwrap_or(false)
+}
+
+fn install_debian_packages() -> Result {
+    let missing: Vec<&str> = DEBIAN_PACKAGES
+        .iter()
+        .copied()
+        .filter(|p| !is_installed(p))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    if !is_root() {
+        eprintln!(
+            "xtask: missing Debian packages (not root, so not installing): {}",
+            missing.join(" ")
+        );
+        return Ok(());
+    }
+    eprintln!("xtask: installing {}", missing.join(" "));
+    run(Command::new("apt-get").args(["update", "-qq"]))?;
+    run(Command::new("apt-get")
+        .args(["install", "-y", "-qq", "--no-install-recommends"])
+        .args(&missing)
+        .env("DEBIAN_FRONTEND", "noninteractive"))
+}
+
+/// Creates `.venv/` and installs the pinned requirements when they changed since last time.
+fn build_venv() -> Result {
+    let root = root();
+    let python = root.join(".venv/bin/python");
+    if !python.exists() {
+        eprintln!("xtask: creating .venv/");
+        run(Command::new("python3").args(["-m", "venv", ".venv"]))?;
+    }
+    let wanted = fs::read_to_string(root.join(REQUIREMENTS))
+        .map_err(|e| format!("cannot read {REQUIREMENTS}: {e}"))?;
+    let stamp = root.join(".venv/slipwalk-requirements.txt");
+    if fs::read_to_string(&stamp).ok().as_deref() == Some(wanted.as_str()) {
+        return Ok(());
+    }
+    eprintln!("xtask: installing {REQUIREMENTS} into .venv/");
+    run(Command::new(&python).args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+        "-r",
+        REQUIREMENTS,
+    ]))?;
+    fs::write(&stamp, wanted).map_err(|e| format!("cannot write {}: {e}", stamp.display()))
+}
+
+/// The wheel ships only `libmujoco.so.<version>`; mujoco-rs links `libmujoco.so`.
+fn link_mujoco() -> Result {
+    let root = root();
+    let site = fs::read_dir(root.join(".venv/lib"))
+        .map_err(|e| format!(".venv/lib: {e}"))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path().join("site-packages/mujoco"))
+        .find(|p| p.is_dir())
+        .ok_or("mujoco is not installed in .venv (run `cargo xtask setup` again)")?;
+    let library = fs::read_dir(&site)
+        .map_err(|e| format!("{}: {e}", site.display()))?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .find(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("libmujoco.so."))
+        })
+        .ok_or_else(|| format!("no libmujoco.so.* in {}", site.display()))?;
+    let dir = root.join(MUJOCO_LINK_DIR);
+    fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for name in ["libmujoco.so", library.file_name().and_then(|n| n.to_str()).unwrap()] {
+        let link = dir.join(name);
+        if fs::read_link(&link).ok().as_deref() == Some(library.as_path()) {
+            continue;
+        }
+        let _ = fs::remove_file(&link);
+        std::os::unix::fs::symlink(&library, &link)
+            .map_err(|e| format!("cannot link {}: {e}", link.display()))?;
+    }
+    Ok(())
+}
+
+fn cargo() -> Command {
+    Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+}
+
+fn demo(args: &[String]) -> Result {
+    run(cargo()
+        .args(["run", "--release", "--quiet", "-p", "slipwalk-sim", "--", "slip"])
+        .args(args))
+}
+
+fn test(args: &[String]) -> Result {
+    run(cargo()
+        .args(["test", "--workspace", "--release"])
+        .args(args))?;
+    run(Command::new(root().join(".venv/bin/python")).args(["-m", "pytest", "-q", "tests/python"]))
+}
