@@ -1,0 +1,85 @@
+//! What the controller reads and writes each 2 ms tick (DESIGN.md: "Sensors are what the
+//! hardware has"): the robot's measurements in, four joint torques and diagnostics out.
+
+/// Index of a leg in every per-leg array: right first, as in the joint order of
+/// `models/biped.xml` (hip_r, knee_r, hip_l, knee_l).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Leg {
+    Right = 0,
+    Left = 1,
+}
+
+impl Leg {
+    /// The other leg.
+    pub fn other(self) -> Leg {
+        match self {
+            Leg::Right => Leg::Left,
+            Leg::Left => Leg::Right,
+        }
+    }
+
+    /// The index of this leg in per-leg arrays.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// The measurements of one control tick (paper §3.2, §4.2).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sensors {
+    /// Time of the measurement (s).
+    pub time: f64,
+    /// Joint angles [hip_r, knee_r, hip_l, knee_l] (rad).
+    pub joint_pos: [f64; 4],
+    /// Joint rates, same order (rad/s).
+    pub joint_vel: [f64; 4],
+    /// Body pitch from the IMU's orientation, about the world y axis (rad).
+    pub imu_pitch: f64,
+    /// Body pitch rate from the gyro (rad/s).
+    pub imu_pitch_rate: f64,
+    /// Accelerometer (specific force) in the body frame, [x forward, z up] (m/s²).
+    pub imu_accel: [f64; 2],
+    /// Foot contact switches [right, left].
+    pub contact: [bool; 2],
+}
+
+/// What the controller is doing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Status {
+    /// Double support, holding the CoM over the feet.
+    #[default]
+    Standing,
+    /// Walking: SLIP stance and swing.
+    Walking,
+    /// A fall was detected; the controller damps the joints.
+    Fault,
+    /// Stopped on request: zero torque.
+    Stopped,
+}
+
+/// The pitch (rotation about the world y axis) of a unit quaternion `[w, x, y, z]` of a body
+/// that only rotates about y (MuJoCo's `framequat` order).
+pub fn pitch_from_quat(q: [f64; 4]) -> f64 {
+    let [w, x, y, z] = q;
+    // R[0][2] = 2(xz + wy), R[2][2] = 1 - 2(x² + y²): pitch = atan2(R02, R22).
+    (2.0 * (x * z + w * y)).atan2(1.0 - 2.0 * (x * x + y * y))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pitch_of_a_rotation_about_y() {
+        for angle in [-2.5_f64, -0.7, 0.0, 0.3, 1.2, 3.0] {
+            let q = [(angle / 2.0).cos(), 0.0, (angle / 2.0).sin(), 0.0];
+            assert!((pitch_from_quat(q) - angle).abs() < 1e-12, "{angle}");
+        }
+    }
+
+    #[test]
+    fn legs_alternate() {
+        assert_eq!(Leg::Right.other(), Leg::Left);
+        assert_eq!(Leg::Left.other().index(), 0);
+    }
+}
