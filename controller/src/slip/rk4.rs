@@ -1,0 +1,111 @@
+//! Classical fourth-order Runge–Kutta integration of the stance dynamics (Eqs. 1–3) at the
+//! control period, with the forward sensitivity `S = ∂s/∂u` propagated through the same RK4
+//! stages (the exact derivative of the discrete map, used for the Jacobian of Eq. 7).
+//!
+//! Steps are given as `(t, h, tm)`: start time since touchdown, length, midstance time. A step
+//! that straddles midstance is split there, so RK4 never integrates across the jump of
+//! `(k, b)`.
+
+use nalgebra::{Matrix2x4, Matrix4};
+
+use super::stance::{self, SpringParams, StanceHalf, StanceState};
+use crate::params::SlipParams;
+
+/// Sensitivity of the stance state to `u`: rows `[x, y, v_x, v_y]`, columns `u`.
+pub type Sensitivity = Matrix4<f64>;
+
+/// Time tolerance (s) for deciding on which side of midstance a step lies.
+const TIME_EPS: f64 = 1e-9;
+
+/// Which half of the stance the interval `[t, t + h)` lies in, or `None` if it straddles
+/// midstance `tm`.
+pub fn half_of_interval(tm: f64, t: f64, h: f64) -> Option<StanceHalf> {
+    if t + TIME_EPS >= tm {
+        Some(StanceHalf::Second)
+    } else if t + h <= tm + TIME_EPS {
+        Some(StanceHalf::First)
+    } else {
+        None
+    }
+}
+
+/// Apply `sub(state, half, h)` over `[t, t + h]`, split at midstance if needed.
+fn split_at_midstance<T>(
+    tm: f64,
+    t: f64,
+    h: f64,
+    state: T,
+    mut sub: impl FnMut(T, StanceHalf, f64) -> T,
+) -> T {
+    match half_of_interval(tm, t, h) {
+        Some(half) => sub(state, half, h),
+        None => {
+            let h1 = tm - t;
+            let mid = sub(state, StanceHalf::First, h1);
+            sub(mid, StanceHalf::Second, h - h1)
+        }
+    }
+}
+
+/// One RK4 step of length `h` from time `t` (since touchdown), midstance at `tm`.
+pub fn step(
+    params: &SlipParams,
+    s: &StanceState,
+    u: &SpringParams,
+    (t, h, tm): (f64, f64, f64),
+) -> StanceState {
+    split_at_midstance(tm, t, h, *s, |s, half, h| {
+        let (k, b) = half.spring(u);
+        let f = |s: &StanceState| stance::derivative(params, s, k, b);
+        let k1 = f(&s);
+        let k2 = f(&(s + k1 * (0.5 * h)));
+        let k3 = f(&(s + k2 * (0.5 * h)));
+        let k4 = f(&(s + k3 * h));
+        s + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+    })
+}
+
+/// `(ṡ, Ṡ)` at `(s, S)` for the spring of `half`: `Ṡ = ∂f/∂s · S + ∂f/∂u`.
+pub fn tangent(
+    params: &SlipParams,
+    s: &StanceState,
+    sens: &Sensitivity,
+    u: &SpringParams,
+    half: StanceHalf,
+) -> (StanceState, Sensitivity) {
+    let (k, b) = half.spring(u);
+    let lin = stance::linearize(params, s, k, b);
+    let top: Matrix2x4<f64> = sens.fixed_rows::<2>(0).into();
+    let bottom: Matrix2x4<f64> = sens.fixed_rows::<2>(2).into();
+    let mut accel = lin.da_dp * top + lin.da_dv * bottom;
+    let (ik, ib) = half.indices();
+    for r in 0..2 {
+        accel[(r, ik)] += lin.da_dk[r];
+        accel[(r, ib)] += lin.da_db[r];
+    }
+    let mut d = Sensitivity::zeros();
+    d.fixed_rows_mut::<2>(0).copy_from(&bottom);
+    d.fixed_rows_mut::<2>(2).copy_from(&accel);
+    (lin.derivative, d)
+}
+
+/// One RK4 step of `(s, S)`; its nominal part agrees with [`step`] to rounding.
+pub fn step_with_sensitivity(
+    params: &SlipParams,
+    s: &StanceState,
+    sens: &Sensitivity,
+    u: &SpringParams,
+    (t, h, tm): (f64, f64, f64),
+) -> (StanceState, Sensitivity) {
+    split_at_midstance(tm, t, h, (*s, *sens), |(s, m), half, h| {
+        let f = |s: &StanceState, m: &Sensitivity| tangent(params, s, m, u, half);
+        let (k1, m1) = f(&s, &m);
+        let (k2, m2) = f(&(s + k1 * (0.5 * h)), &(m + m1 * (0.5 * h)));
+        let (k3, m3) = f(&(s + k2 * (0.5 * h)), &(m + m2 * (0.5 * h)));
+        let (k4, m4) = f(&(s + k3 * h), &(m + m3 * h));
+        (
+            s + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0),
+            m + (m1 + (m2 + m3) * 2.0 + m4) * (h / 6.0),
+        )
+    })
+}
