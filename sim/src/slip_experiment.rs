@@ -205,3 +205,37 @@ pub fn run(experiment: &SlipExperiment) -> Result<SlipRun, RunError> {
     }
     Ok(SlipRun { steps, ticks })
 }
+
+/// Tracking figures of a run; errors at touchdowns 2.. against their desired state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Metrics {
+    pub converged_steps: usize,
+    pub max_velocity_error: f64,
+    pub max_vy_error: f64,
+    pub max_height_error: f64,
+    pub max_leg_length: f64,
+    pub mean_u: SpringParams,
+}
+
+pub fn metrics(run: &SlipRun) -> Metrics {
+    let later = || run.steps.iter().skip(1);
+    let max = |f: &dyn Fn(&StepRecord) -> f64| later().map(f).fold(0.0, f64::max);
+    let n = run.steps.len().max(1) as f64;
+    Metrics {
+        converged_steps: run
+            .steps
+            .iter()
+            .filter(|s| s.status == SolveStatus::Converged)
+            .count(),
+        max_velocity_error: max(&|s| (s.achieved[0] - s.desired[0]).abs()),
+        max_vy_error: max(&|s| (s.achieved[1] - s.desired[1]).abs()),
+        max_height_error: max(&|s| (s.achieved[2] - s.desired[2]).abs()),
+        max_leg_length: run
+            .ticks
+            .iter()
+            .map(|t| t.leg_length)
+            .chain(run.steps.iter().map(|s| s.max_leg_length))
+            .fold(0.0, f64::max),
+        mean_u: run.steps.iter().map(|s| s.u).sum::<SpringParams>() / n,
+    }
+}
