@@ -1,0 +1,132 @@
+"""Write models/terrain/course.xml, the uneven-ground course of Fig. 6 (Shi et al. 2021, §4.1).
+
+Run: .venv/bin/python models/terrain/make_course.py   (tests/python/test_models.py checks that
+the committed course.xml is exactly what this script writes).
+
+Layout. §4.1: the robot accelerates to 0.3 m/s in three steps, then walks at 0.3 m/s, and meets
+stairs at 1.8–4.4 s (up 1.8–3.0, down 3.0–4.4), slopes at 4.4–12.7 s (up 4.4–8.2, down
+8.2–12.7), an undulating surface at 12.7–17 s and an irregular rough surface at 17–20 s.
+We place each feature where a robot that starts at x = 0 is at that time, with the ramp-up
+approximated as costing 0.5 s: x(t) = 0.3 (t - 0.5) m (the hip; the leading foot is about half
+a step ahead). Geometry, x in metres:
+  stairs   0.39 up 5 cm, 0.57 up 5 cm (to 10 cm), 0.75 down 5 cm, 0.96 down 5 cm (to 0)
+  slopes   21° up-ramp 1.17–1.67 (rises 0.192 m), plateau 1.67–2.31, 21° down-ramp 2.31–2.81,
+           flat 2.81–3.66. A single 21° ramp over 4.4–8.2 s would rise 0.44 m (nearly the leg
+           length), so the "up" phase is a 0.5 m ramp plus plateau and the "down" phase a 0.5 m
+           ramp plus flat.
+  undulating  3.66–4.95: z = 0.03 (1 - cos(2π u / 0.43)), three periods, maximum 6 cm
+  rough    4.95–5.85: heights uniform in [0, 3 cm] at 5 cm spacing from numpy
+           default_rng(SEED), ends at 0, linear in between (the heightfield's triangles)
+  then flat ground (the infinite floor plane) to the end.
+Heightfields hold their elevation inline, normalized to [0, 1] with minimum 0 and maximum 1
+(what MuJoCo's normalization leaves unchanged); size[2] is the real maximum height.
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+SEED = 2021
+SPEED = 0.3
+WIDTH = 0.25  # half-width (y) of every terrain feature, m
+RAMP_DEG = 21.0
+STEP_H = 0.05
+
+
+def x_at(t):
+    """Hip x at time t for the §4.1 run: 0.3 m/s after an acceleration costing 0.5 s."""
+    return round(SPEED * (t - 0.5), 6)
+
+
+def fmt(*values):
+    return " ".join(f"{v:.6g}" for v in values)
+
+
+def box(name, x0, x1, top, rgba):
+    half = (x1 - x0) / 2
+    return (f'    <geom name="{name}" type="box" pos="{fmt(x0 + half, 0, top / 2)}" '
+            f'size="{fmt(half, WIDTH, top / 2)}" rgba="{rgba}"/>')
+
+
+def ramp(name, x0, x1, z0, z1, rgba, thickness=0.1):
+    """A box whose top face runs from (x0, z0) to (x1, z1); oriented by quat (unit-agnostic)."""
+    theta = -math.atan2(z1 - z0, x1 - x0)  # rotation about +y: x -> (cos θ, 0, -sin θ)
+    half_len = math.hypot(x1 - x0, z1 - z0) / 2
+    normal = (math.sin(theta), math.cos(theta))  # rotated +z
+    h = thickness / 2
+    cx = (x0 + x1) / 2 - h * normal[0]
+    cz = (z0 + z1) / 2 - h * normal[1]
+    quat = (math.cos(theta / 2), 0.0, math.sin(theta / 2), 0.0)
+    return (f'    <geom name="{name}" type="box" pos="{fmt(cx, 0, cz)}" quat="{fmt(*quat)}" '
+            f'size="{fmt(half_len, WIDTH, h)}" rgba="{rgba}"/>')
+
+
+def hfield(name, x0, x1, heights, rgba):
+    """Asset and geom of a heightfield over [x0, x1] with the given heights along x."""
+    heights = np.asarray(heights, dtype=float)
+    top = float(heights.max())
+    norm = heights / top
+    row = " ".join(f"{v:.6f}" for v in norm)
+    half = (x1 - x0) / 2
+    asset = (f'    <hfield name="{name}" nrow="2" ncol="{len(norm)}" '
+             f'size="{fmt(half, WIDTH, top, 0.01)}"\n            elevation="{row}\n'
+             f'                       {row}"/>')
+    geom = (f'    <geom name="{name}" type="hfield" hfield="{name}" pos="{fmt(x0 + half, 0, 0)}" '
+            f'rgba="{rgba}"/>')
+    return asset, geom
+
+
+def course():
+    geoms = []
+    s1, s2, s3, s4 = x_at(1.8), x_at(2.4), x_at(3.0), x_at(3.7)
+    geoms.append(box("stair_up_1", s1, s2, STEP_H, "0.7 0.6 0.5 1"))
+    geoms.append(box("stair_up_2", s2, s3, 2 * STEP_H, "0.65 0.55 0.45 1"))
+    geoms.append(box("stair_down_1", s3, s4, STEP_H, "0.7 0.6 0.5 1"))
+
+    ramp_len = 0.5
+    rise = ramp_len * math.tan(math.radians(RAMP_DEG))
+    u0, d0 = x_at(4.4), x_at(8.2)
+    geoms.append(ramp("ramp_up", u0, u0 + ramp_len, 0.0, rise, "0.5 0.6 0.7 1"))
+    geoms.append(box("plateau", u0 + ramp_len, d0, rise, "0.55 0.65 0.75 1"))
+    geoms.append(ramp("ramp_down", d0, d0 + ramp_len, rise, 0.0, "0.5 0.6 0.7 1"))
+
+    assets = []
+    w0, w1 = x_at(12.7), x_at(17.0)
+    u = np.linspace(0.0, w1 - w0, 127)  # 126 intervals: the crests fall on samples
+    wave = 0.03 * (1.0 - np.cos(2.0 * math.pi * u / ((w1 - w0) / 3.0)))
+    a, g = hfield("undulating", w0, w1, wave, "0.5 0.7 0.5 1")
+    assets.append(a)
+    geoms.append(g)
+
+    r0, r1 = x_at(17.0), x_at(20.0)
+    n = int(round((r1 - r0) / 0.05)) + 1
+    rough = np.random.default_rng(SEED).uniform(0.0, 0.03, n)
+    rough[0] = rough[-1] = 0.0
+    a, g = hfield("rough", r0, r1, rough, "0.6 0.5 0.4 1")
+    assets.append(a)
+    geoms.append(g)
+    return assets, geoms
+
+
+def xml():
+    assets, geoms = course()
+    return "\n".join([
+        "<!-- Generated by models/terrain/make_course.py (do not edit by hand; edit and rerun it).",
+        "     The Fig. 6 course; the layout is documented in that script. -->",
+        '<mujoco model="course_terrain">',
+        "  <asset>",
+        *assets,
+        "  </asset>",
+        "  <worldbody>",
+        '    <light name="sun" pos="3 -3 4" dir="-0.4 0.6 -0.7" directional="true"/>',
+        '    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"/>',
+        *geoms,
+        "  </worldbody>",
+        "</mujoco>",
+        "",
+    ])
+
+
+if __name__ == "__main__":
+    Path(__file__).with_name("course.xml").write_text(xml())
