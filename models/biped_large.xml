@@ -98,7 +98,7 @@
   </sensor>
 
   <keyframe>
-    <!-- standing: hip -0.25, knee 0.5 (foot under the hip), feet resting on z = 0 -->
-    <key name="stand" qpos="0 0.930778 0 -0.25 0.5 -0.25 0.5"/>
+    <!-- standing: feet resting on z = 0, whole-body CoM straight above them (knees bent) -->
+    <key name="stand" qpos="0 0.930778 0 -0.291324 0.491854 -0.291324 0.491854"/>
   </keyframe>
 </mujoco>

@@ -40,7 +40,7 @@ def x_at(t):
 
 
 def fmt(*values):
-    return " ".join(f"{v:.6g}" for v in values)
+    return " ".join(f"{v:.9g}" for v in values)
 
 
 def box(name, x0, x1, top, rgba):
