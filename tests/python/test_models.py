@@ -145,6 +145,15 @@ def test_user_scene_includes_the_robot_and_adds_terrain(tmp_path):
     assert "block" in contacts and "floor" not in contacts
 
 
+def test_readme_scene_example_compiles(tmp_path):
+    readme = (MODELS / "README.md").read_text()
+    example = readme.split("```xml\n", 1)[1].split("```", 1)[0]
+    scene = tmp_path / "example.xml"
+    scene.write_text(example.replace("../biped.xml", str(MODELS / "biped.xml")))
+    m = mujoco.MjModel.from_xml_path(str(scene))
+    assert m.nq == 7 and m.geom("kerb").id >= 0
+
+
 def _course_module():
     spec = importlib.util.spec_from_file_location("make_course", MODELS / "terrain" / "make_course.py")
     mod = importlib.util.module_from_spec(spec)
