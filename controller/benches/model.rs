@@ -13,7 +13,9 @@ fn model_terms(c: &mut Criterion) {
     let mut out = ModelTerms::default();
     c.bench_function("model/compute", |b| {
         b.iter(|| {
-            model.compute(black_box(&q), black_box(&qd), &mut out).expect("finite state");
+            model
+                .compute(black_box(&q), black_box(&qd), &mut out)
+                .expect("finite state");
             black_box(&out);
         })
     });
