@@ -1,5 +1,7 @@
-//! Parameters with the paper's values as defaults (see each file).
+//! Parameters of the controller; the paper's values are the defaults (see each file).
 
+pub mod robot;
 pub mod slip;
 
+pub use robot::{LinkParams, RobotParams, RobotParamsError};
 pub use slip::{FootPlacementGains, SlipParams, SpringBounds};
