@@ -1,0 +1,224 @@
+//! In-place dense kernels on preallocated column-major storage: Householder QR (optionally
+//! column-pivoted, i.e. rank revealing), explicit Q, triangular solves and Givens rotations.
+//! They operate on the leading `rows × cols` block of a larger workspace and never allocate.
+
+use nalgebra::{DMatrix, DVector};
+
+/// Householder QR of the leading `rows × cols` block of `a`, in place (LAPACK layout: R on and
+/// above the diagonal, the reflector vectors with implicit unit head below it, scalars in `tau`).
+/// With `perm`, columns are pivoted by largest remaining norm (rank-revealing QR,
+/// `A P = Q R` with `|R_00| ≥ |R_11| ≥ …`), and `perm[j]` is the original index of column j.
+/// Performs `min(rows, cols)` reflections.
+pub(crate) fn householder_qr(
+    a: &mut DMatrix<f64>,
+    rows: usize,
+    cols: usize,
+    tau: &mut DVector<f64>,
+    mut perm: Option<&mut [usize]>,
+) {
+    if let Some(p) = perm.as_deref_mut() {
+        for (j, pj) in p.iter_mut().take(cols).enumerate() {
+            *pj = j;
+        }
+    }
+    for k in 0..rows.min(cols) {
+        if let Some(p) = perm.as_deref_mut() {
+            let mut best = k;
+            let mut best_norm = -1.0;
+            for j in k..cols {
+                let nrm: f64 = (k..rows).map(|i| a[(i, j)] * a[(i, j)]).sum();
+                if nrm > best_norm {
+                    best_norm = nrm;
+                    best = j;
+                }
+            }
+            if best != k {
+                a.swap_columns(k, best);
+                p.swap(k, best);
+            }
+        }
+        let x0 = a[(k, k)];
+        let tail: f64 = (k + 1..rows).map(|i| a[(i, k)] * a[(i, k)]).sum();
+        if tail == 0.0 {
+            tau[k] = 0.0;
+            continue;
+        }
+        let norm = (x0 * x0 + tail).sqrt();
+        let beta = if x0 >= 0.0 { -norm } else { norm };
+        tau[k] = (beta - x0) / beta;
+        let scale = 1.0 / (x0 - beta);
+        for i in k + 1..rows {
+            a[(i, k)] *= scale;
+        }
+        a[(k, k)] = beta;
+        for j in k + 1..cols {
+            let mut w = a[(k, j)];
+            for i in k + 1..rows {
+                w += a[(i, k)] * a[(i, j)];
+            }
+            w *= tau[k];
+            a[(k, j)] -= w;
+            for i in k + 1..rows {
+                a[(i, j)] -= w * a[(i, k)];
+            }
+        }
+    }
+}
+
+/// `v ← Qᵀ v` for the first `rows` entries of `v`, with Q from [`householder_qr`] (`nrefl`
+/// reflectors stored in `a`).
+pub(crate) fn apply_qt(
+    a: &DMatrix<f64>,
+    rows: usize,
+    nrefl: usize,
+    tau: &DVector<f64>,
+    v: &mut DVector<f64>,
+) {
+    for k in 0..nrefl {
+        let mut w = v[k];
+        for i in k + 1..rows {
+            w += a[(i, k)] * v[i];
+        }
+        w *= tau[k];
+        v[k] -= w;
+        for i in k + 1..rows {
+            v[i] -= w * a[(i, k)];
+        }
+    }
+}
+
+/// Writes the first `qcols` columns of the `rows × rows` orthogonal Q of [`householder_qr`]
+/// into the leading block of `q`.
+pub(crate) fn form_q(
+    a: &DMatrix<f64>,
+    rows: usize,
+    nrefl: usize,
+    tau: &DVector<f64>,
+    q: &mut DMatrix<f64>,
+    qcols: usize,
+) {
+    for j in 0..qcols {
+        for i in 0..rows {
+            q[(i, j)] = if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    for k in (0..nrefl).rev() {
+        for j in 0..qcols {
+            let mut w = q[(k, j)];
+            for i in k + 1..rows {
+                w += a[(i, k)] * q[(i, j)];
+            }
+            w *= tau[k];
+            q[(k, j)] -= w;
+            for i in k + 1..rows {
+                q[(i, j)] -= w * a[(i, k)];
+            }
+        }
+    }
+}
+
+/// Inverse of the leading `n × n` upper-triangular block of `r` into `out` (upper triangular,
+/// zero below the diagonal). `r` must have a nonzero diagonal.
+pub(crate) fn upper_inverse<R>(r: &R, n: usize, out: &mut DMatrix<f64>)
+where
+    R: std::ops::Index<(usize, usize), Output = f64>,
+{
+    for j in 0..n {
+        for i in (0..n).rev() {
+            if i > j {
+                out[(i, j)] = 0.0;
+                continue;
+            }
+            let mut s = if i == j { 1.0 } else { 0.0 };
+            for k in i + 1..=j {
+                s -= r[(i, k)] * out[(k, j)];
+            }
+            out[(i, j)] = s / r[(i, i)];
+        }
+    }
+}
+
+/// Solves `U x = b` in place (`x` holds b on entry) with U the leading `n × n` upper triangle.
+pub(crate) fn solve_upper(u: &DMatrix<f64>, n: usize, x: &mut DVector<f64>) {
+    for i in (0..n).rev() {
+        let mut s = x[i];
+        for k in i + 1..n {
+            s -= u[(i, k)] * x[k];
+        }
+        x[i] = s / u[(i, i)];
+    }
+}
+
+/// Solves `Uᵀ x = b` in place with U the leading `n × n` upper triangle.
+pub(crate) fn solve_upper_transposed(u: &DMatrix<f64>, n: usize, x: &mut DVector<f64>) {
+    for i in 0..n {
+        let mut s = x[i];
+        for k in 0..i {
+            s -= u[(k, i)] * x[k];
+        }
+        x[i] = s / u[(i, i)];
+    }
+}
+
+/// Givens rotation `(c, s, ρ)` with `[c s; −s c] [a; b] = [ρ; 0]`.
+pub(crate) fn givens(a: f64, b: f64) -> (f64, f64, f64) {
+    let rho = a.hypot(b);
+    if rho == 0.0 {
+        (1.0, 0.0, 0.0)
+    } else {
+        (a / rho, b / rho, rho)
+    }
+}
+
+/// Columns `i, k` of the leading `rows` rows of `m` ← `(c m_i + s m_k, −s m_i + c m_k)`.
+pub(crate) fn rotate_columns(m: &mut DMatrix<f64>, rows: usize, i: usize, k: usize, c: f64, s: f64) {
+    for r in 0..rows {
+        let (a, b) = (m[(r, i)], m[(r, k)]);
+        m[(r, i)] = c * a + s * b;
+        m[(r, k)] = -s * a + c * b;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pivoted_qr_reconstructs_and_orders_the_diagonal() {
+        let a0 = DMatrix::from_fn(5, 3, |i, j| ((i * 3 + j) as f64 * 0.7).sin() + (j as f64));
+        let mut a = a0.clone();
+        let mut tau = DVector::zeros(3);
+        let mut perm = [0usize; 3];
+        householder_qr(&mut a, 5, 3, &mut tau, Some(&mut perm));
+        let mut q = DMatrix::zeros(5, 5);
+        form_q(&a, 5, 3, &tau, &mut q, 5);
+        let r = DMatrix::from_fn(5, 3, |i, j| if i <= j { a[(i, j)] } else { 0.0 });
+        let qr = &q * r;
+        for j in 0..3 {
+            for i in 0..5 {
+                assert!((qr[(i, j)] - a0[(i, perm[j])]).abs() < 1e-12);
+            }
+        }
+        assert!((q.transpose() * &q - DMatrix::identity(5, 5)).norm() < 1e-12);
+        assert!(a[(0, 0)].abs() >= a[(1, 1)].abs() && a[(1, 1)].abs() >= a[(2, 2)].abs());
+        let mut v = DVector::from_fn(5, |i, _| i as f64 - 1.5);
+        let expect = q.transpose() * &v;
+        apply_qt(&a, 5, 3, &tau, &mut v);
+        assert!((v - expect).norm() < 1e-12);
+    }
+
+    #[test]
+    fn triangular_inverse_and_solves_agree() {
+        let u = DMatrix::from_fn(4, 4, |i, j| if i <= j { 1.0 + (i + 2 * j) as f64 } else { 0.0 });
+        let mut inv = DMatrix::zeros(4, 4);
+        upper_inverse(&u, 4, &mut inv);
+        assert!((&u * &inv - DMatrix::identity(4, 4)).norm() < 1e-12);
+        let b = DVector::from_vec(vec![1.0, -2.0, 0.5, 3.0]);
+        let mut x = b.clone();
+        solve_upper(&u, 4, &mut x);
+        assert!((&u * &x - &b).norm() < 1e-12);
+        let mut y = b.clone();
+        solve_upper_transposed(&u, 4, &mut y);
+        assert!((u.transpose() * &y - &b).norm() < 1e-12);
+    }
+}
