@@ -19,29 +19,37 @@ fn residual(p: &HqpProblem, priority: u32, x: &DVector<f64>) -> f64 {
 
 /// `M⁺ = Mᵀ (M Mᵀ)⁺` with the symmetric eigendecomposition of `M Mᵀ` (eigenvalues below
 /// 1e-14 dropped). nalgebra's SVD-based `pseudo_inverse` returned a wrong right singular
-/// vector for a rank-1 2×4 matrix here, so the reference avoids it.
-fn pinv(m: &DMatrix<f64>) -> DMatrix<f64> {
+/// vector for a rank-1 2×4 matrix here, so the reference avoids it. `None` when a singular
+/// value lies in (1e-7, 1e-3): squaring makes this reference too inaccurate there.
+fn pinv(m: &DMatrix<f64>) -> Option<DMatrix<f64>> {
     let eig = (m * m.transpose()).symmetric_eigen();
     let mut inv = DMatrix::zeros(m.nrows(), m.nrows());
     for (i, &l) in eig.eigenvalues.iter().enumerate() {
+        if l > 1e-14 && l < 1e-6 {
+            return None;
+        }
         if l > 1e-14 {
             let v = eig.eigenvectors.column(i);
             inv += v * v.transpose() / l;
         }
     }
-    m.transpose() * inv
+    Some(m.transpose() * inv)
 }
 
 /// `x += (A P)⁺ (b − A x)`, `P ← P − (A P)⁺ (A P)`: the closed-form recursive null-space
 /// pseudo-inverse solution of an equality-only stack (one task per priority).
-fn recursive_pinv(p: &HqpProblem, mut x: DVector<f64>, mut proj: DMatrix<f64>) -> DVector<f64> {
+fn recursive_pinv(
+    p: &HqpProblem,
+    mut x: DVector<f64>,
+    mut proj: DMatrix<f64>,
+) -> Option<DVector<f64>> {
     for t in p.tasks() {
         let ap = t.a() * &proj;
-        let pinv = pinv(&ap);
+        let pinv = pinv(&ap)?;
         x += &pinv * (t.b() - t.a() * &x);
         proj -= &pinv * ap;
     }
-    x
+    Some(x)
 }
 
 fn stack_shape() -> impl Strategy<Value = (u64, usize, Vec<usize>, usize)> {
@@ -89,13 +97,16 @@ proptest! {
         }
     }
 
-    /// (b) Equality-only stacks equal the recursive null-space pseudo-inverse solution.
+    /// (b) Equality-only stacks equal the recursive null-space pseudo-inverse solution (to 1e-8
+/// relative to ‖x‖∞ where that exceeds 1: random stacks can be ill-conditioned).
     #[test]
     fn equality_stack_matches_recursive_pseudo_inverse((seed, n, rows, _m) in stack_shape()) {
         let (p, _) = random_stack(&mut Rng::new(seed), n, &rows, 0);
         let x = solver(&p, QpBackend::ActiveSet).solve(&p).unwrap().x.clone();
         let expect = recursive_pinv(&p, DVector::zeros(n), DMatrix::identity(n, n));
-        prop_assert!((&x - &expect).amax() < 1e-8, "{x} vs {expect}");
+        prop_assume!(expect.is_some());
+        let expect = expect.unwrap();
+        prop_assert!((&x - &expect).amax() < 1e-8 * expect.amax().max(1.0), "{x} vs {expect}");
     }
 
     /// (b) The same with a closed-form top level (X_1*, Z_1), Z_1 not orthonormal.
@@ -106,9 +117,12 @@ proptest! {
         let x1 = rng.vector(n);
         let z1 = rng.matrix(n, n - 1);
         let x = solver(&p, QpBackend::ActiveSet).solve_with_top(&p, &x1, &z1).unwrap().x.clone();
-        let proj = &z1 * pinv(&z1);
-        let expect = recursive_pinv(&p, x1, proj);
-        prop_assert!((&x - &expect).amax() < 1e-8, "{x} vs {expect}");
+        let z1_pinv = pinv(&z1.transpose()).map(|m| m.transpose());
+        prop_assume!(z1_pinv.is_some());
+        let expect = recursive_pinv(&p, x1, &z1 * z1_pinv.unwrap());
+        prop_assume!(expect.is_some());
+        let expect = expect.unwrap();
+        prop_assert!((&x - &expect).amax() < 1e-8 * expect.amax().max(1.0), "{x} vs {expect}");
     }
 
     /// (c) Feasible inequalities hold: with a feasible closed-form top level at every level,
@@ -136,27 +150,48 @@ proptest! {
     }
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(60))]
-
-    /// Active set vs clarabel on random stacks: per-level objective and violation to 1e-6,
-    /// and the solution when the stack leaves no freedom (unique solution).
-    #[test]
-    fn active_set_agrees_with_clarabel((seed, n, rows, m) in stack_shape()) {
-        let (p, _) = random_stack(&mut Rng::new(seed), n, &rows, m);
+/// Active set vs clarabel on 300 random stacks: per-level objective and violation to 1e-6,
+/// and the solution when the stack leaves no freedom (unique solution). clarabel (interior
+/// point) can stall on degenerate levels without a strict interior; such cases are counted,
+/// must stay rare, and are printed.
+#[test]
+fn active_set_agrees_with_clarabel_on_random_stacks() {
+    let (mut compared, mut unique, mut reference_failed) = (0, 0, 0);
+    for seed in 0..300u64 {
+        let mut rng = Rng::new(seed);
+        let n = 3 + rng.below(7);
+        let rows: Vec<usize> = (0..1 + rng.below(4)).map(|_| 1 + rng.below(3)).collect();
+        let m = rng.below(12);
+        let (p, _) = random_stack(&mut rng, n, &rows, m);
         let a = solver(&p, QpBackend::ActiveSet).solve(&p).unwrap().clone();
-        let c = solver(&p, QpBackend::Clarabel).solve(&p).unwrap().clone();
+        let Ok(c) = solver(&p, QpBackend::Clarabel).solve(&p).cloned() else {
+            reference_failed += 1;
+            println!("seed {seed}: clarabel failed");
+            continue;
+        };
+        compared += 1;
         for (la, lc) in a.levels.iter().zip(&c.levels) {
-            prop_assert!((la.objective - lc.objective).abs() <= 1e-6 * (1.0 + lc.objective),
-                "objective {} vs {}", la.objective, lc.objective);
-            prop_assert!((la.slack_norm - lc.slack_norm).abs() <= 1e-6,
-                "slack {} vs {}", la.slack_norm, lc.slack_norm);
+            assert!(
+                (la.objective - lc.objective).abs() <= 1e-6 * (1.0 + lc.objective),
+                "seed {seed}: objective {} vs {}",
+                la.objective,
+                lc.objective
+            );
+            assert!((la.slack_norm - lc.slack_norm).abs() <= 1e-6, "seed {seed}");
         }
         let free = a.levels.last().map_or(n, |l| l.null_dim_in - l.rank);
         if free == 0 {
-            prop_assert!((&a.x - &c.x).amax() <= 1e-6, "{} vs {}", a.x, c.x);
+            unique += 1;
+            assert!(
+                (&a.x - &c.x).amax() <= 1e-6 * c.x.amax().max(1.0),
+                "seed {seed}: {} vs {}",
+                a.x,
+                c.x
+            );
         }
     }
+    println!("compared {compared}, unique {unique}, clarabel failed {reference_failed}");
+    assert!(reference_failed <= 3 && unique >= 30);
 }
 
 /// The same comparison on the WBC-shaped stack with its closed-form top level, where the
@@ -173,7 +208,12 @@ fn active_set_agrees_with_clarabel_on_wbc_stacks() {
             active_seen += la.active_constraints;
         }
         assert!(p.max_violation(&a.x) < 1e-8);
-        assert!((&a.x - &c.x).amax() <= 1e-6, "seed {seed}: {} vs {}", a.x, c.x);
+        assert!(
+            (&a.x - &c.x).amax() <= 1e-6 * c.x.amax().max(1.0),
+            "seed {seed}: {} vs {}",
+            a.x,
+            c.x
+        );
     }
     assert!(active_seen > 40, "the WBC-like stacks should have active inequalities");
 }

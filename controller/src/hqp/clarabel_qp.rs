@@ -23,10 +23,10 @@ impl Default for ClarabelQp {
     fn default() -> Self {
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
-            .tol_gap_abs(1e-11)
-            .tol_gap_rel(1e-11)
-            .tol_feas(1e-11)
-            .max_iter(200)
+            .tol_gap_abs(1e-10)
+            .tol_gap_rel(1e-10)
+            .tol_feas(1e-10)
+            .max_iter(1000)
             .presolve_enable(false)
             .build()
             .unwrap_or_default();

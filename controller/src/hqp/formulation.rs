@@ -113,6 +113,10 @@ impl HqpProblem {
     pub fn tasks(&self) -> &[Task] {
         &self.tasks
     }
+    /// All tasks for in-place update.
+    pub fn tasks_mut(&mut self) -> &mut [Task] {
+        &mut self.tasks
+    }
     /// One task. Panics if `id` comes from another problem.
     pub fn task(&self, id: TaskId) -> &Task {
         &self.tasks[id.0]
