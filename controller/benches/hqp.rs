@@ -6,6 +6,7 @@
 mod common;
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use common::{Rng, wbc_like};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -30,6 +31,23 @@ fn hqp(c: &mut Criterion) {
                 black_box(s.solve_with_top(&p, x, &z1).unwrap().x[0])
             })
         });
+        // Criterion reports sample means; the tick budget needs the tail of single solves.
+        let runs = if backend == QpBackend::ActiveSet { 20_000 } else { 2_000 };
+        let mut times: Vec<f64> = (0..runs)
+            .map(|i| {
+                let x = if i % 2 == 0 { &x1 } else { &x1b };
+                let t = Instant::now();
+                black_box(s.solve_with_top(&p, x, &z1).unwrap().x[0]);
+                t.elapsed().as_secs_f64() * 1e6
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        let at = |q: f64| times[((times.len() - 1) as f64 * q) as usize];
+        eprintln!(
+            "{backend}: single solves over {runs}: median {:.2} µs, p99 {:.2} µs",
+            at(0.5),
+            at(0.99)
+        );
     }
 }
 

@@ -4,6 +4,33 @@
 
 use nalgebra::{DMatrix, DVector};
 
+/// `out[..rows, ..cols] = a[..rows, ..inner] · b[..inner, ..cols]` as column axpys (no
+/// allocation, unlike nalgebra's `gemm` on dynamic views, which packs through
+/// matrixmultiply at these sizes).
+pub(crate) fn matmul(
+    out: &mut DMatrix<f64>,
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    rows: usize,
+    inner: usize,
+    cols: usize,
+) {
+    let (lo, la, lb) = (out.nrows(), a.nrows(), b.nrows());
+    let (o, a, b) = (out.as_mut_slice(), a.as_slice(), b.as_slice());
+    for j in 0..cols {
+        let oc = &mut o[j * lo..j * lo + rows];
+        oc.fill(0.0);
+        for t in 0..inner {
+            let f = b[t + j * lb];
+            if f != 0.0 {
+                for (oi, ai) in oc.iter_mut().zip(&a[t * la..t * la + rows]) {
+                    *oi += f * ai;
+                }
+            }
+        }
+    }
+}
+
 /// Householder QR of the leading `rows × cols` block of `a`, in place (LAPACK layout: R on and
 /// above the diagonal, the reflector vectors with implicit unit head below it, scalars in `tau`).
 /// With `perm`, columns are pivoted by largest remaining norm (rank-revealing QR,

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::active_set::{ActiveSetQp, ActiveSetSettings};
 use super::clarabel_qp::ClarabelQp;
-use super::dense::{apply_qt, form_q, householder_qr};
+use super::dense::{apply_qt, form_q, householder_qr, matmul};
 use super::formulation::HqpProblem;
 use super::qp::{LsQp, QpBackend, QpSolver};
 use super::HqpError;
@@ -96,6 +96,7 @@ struct Workspace {
     z: DMatrix<f64>,
     zq: DMatrix<f64>,
     a: DMatrix<f64>,
+    am: DMatrix<f64>,
     b: DVector<f64>,
     e: DVector<f64>,
     mt: DMatrix<f64>,
@@ -172,6 +173,7 @@ impl HqpSolver {
             z: DMatrix::zeros(n, n),
             zq: DMatrix::zeros(n, n),
             a: DMatrix::zeros(pmax, n),
+            am: DMatrix::zeros(pmax, n),
             b: DVector::zeros(pmax),
             e: DVector::zeros(pmax),
             mt: DMatrix::zeros(n, pmax.max(n)),
@@ -358,9 +360,10 @@ impl HqpSolver {
             };
             if r > 0 {
                 // Mᵀ = (A Z)ᵀ, r × p; pivoted QR gives rank, null space and the LS factor.
+                matmul(&mut ws.am, &ws.a, &ws.z, p, n, r);
                 for i in 0..r {
                     for row in 0..p {
-                        ws.mt[(i, row)] = (0..n).map(|k| ws.z[(k, i)] * ws.a[(row, k)]).sum();
+                        ws.mt[(i, row)] = ws.am[(row, i)];
                     }
                 }
                 let nref = r.min(p);
@@ -380,11 +383,8 @@ impl HqpSolver {
                 ws.el.rows_mut(0, p).copy_from(&ws.e.rows(0, p));
                 apply_qt(&ws.l, p, k, &ws.tau_l, &mut ws.el);
                 // ZQ = Z Q (n × r), GQ = C ZQ, h = d − C x.
-                for j in 0..r {
-                    for i in 0..n {
-                        ws.zq[(i, j)] = (0..r).map(|t| ws.z[(i, t)] * ws.qm[(t, j)]).sum();
-                    }
-                }
+                matmul(&mut ws.zq, &ws.z, &ws.qm, n, r, r);
+                matmul(&mut ws.gq, c, &ws.zq, m, n, r);
                 let mut ns = 0;
                 for row in 0..m {
                     ws.slack_col[row] = NONE;
@@ -393,12 +393,7 @@ impl HqpSolver {
                     }
                     let cx: f64 = (0..n).map(|t| c[(row, t)] * x[t]).sum();
                     ws.h[row] = d[row] - cx;
-                    let mut gn = 0.0;
-                    for j in 0..r {
-                        let g: f64 = (0..n).map(|t| c[(row, t)] * ws.zq[(t, j)]).sum();
-                        ws.gq[(row, j)] = g;
-                        gn += g * g;
-                    }
+                    let gn: f64 = (0..r).map(|j| ws.gq[(row, j)].powi(2)).sum();
                     if gn.sqrt() <= f64::EPSILON {
                         ws.h[row] = f64::INFINITY; // this level cannot move the row
                         continue;
@@ -476,9 +471,12 @@ impl HqpSolver {
                 warm.clear();
                 warm.extend(ws.active.iter().map(|&a| ws.ids[a]));
                 // X_i* = X_{i−1}* + Z_{i−1} u (Eq. 10); Z_i = Z_{i−1} Q[:, k..r].
-                for i in 0..n {
-                    x[i] += (0..r).map(|j| ws.zq[(i, j)] * ws.y[j]).sum::<f64>();
-                }
+                x.gemv(
+                    1.0,
+                    &ws.zq.view((0, 0), (n, r)),
+                    &ws.y.rows(0, r),
+                    1.0,
+                );
                 for j in k..r {
                     for i in 0..n {
                         ws.z[(i, j - k)] = ws.zq[(i, j)];
