@@ -43,6 +43,8 @@ pub struct ActiveSetQp {
     max_vars: usize,
     max_rows: usize,
     j: DMatrix<f64>,
+    /// `Nᵀ`: row j's normal as contiguous column j.
+    nt: DMatrix<f64>,
     u: DMatrix<f64>,
     g: DVector<f64>,
     d: DVector<f64>,
@@ -62,6 +64,7 @@ impl ActiveSetQp {
             max_vars,
             max_rows,
             j: DMatrix::zeros(max_vars, max_vars),
+            nt: DMatrix::zeros(max_vars, max_rows),
             u: DMatrix::zeros(max_vars, max_vars),
             g: DVector::zeros(max_vars),
             d: DVector::zeros(max_vars),
@@ -75,10 +78,16 @@ impl ActiveSetQp {
     }
 
     /// `d ← Jᵀ a_p` with the G–I normal `a_p = −n_p` (rows read as `a_pᵀ y ≥ −s_p`).
-    fn project_normal(&mut self, qp: &LsQp<'_>, p: usize, nv: usize) {
+    fn project_normal(&mut self, p: usize, nv: usize) {
+        let np = column(&self.nt, p, nv);
         for i in 0..nv {
-            self.d[i] = -(0..nv).map(|k| self.j[(k, i)] * qp.n[(p, k)]).sum::<f64>();
+            self.d[i] = -dot(column(&self.j, i, nv), np);
         }
+    }
+
+    /// `s_p − n_p·y`.
+    fn slack(&self, qp: &LsQp<'_>, p: usize, nv: usize) -> f64 {
+        qp.s[p] - dot(column(&self.nt, p, nv), &self.y.as_slice()[..nv])
     }
 
     /// Norm of `d[q..nv]`, the part of the projected normal outside the active set.
@@ -172,6 +181,11 @@ impl QpSolver for ActiveSetQp {
         let mut stats = QpStats::default();
         // J = R⁻¹, g = −Rᵀc, unconstrained minimum y = R⁻¹c.
         upper_inverse(&qp.r, nv, &mut self.j);
+        for row in 0..nc {
+            for k in 0..nv {
+                self.nt[(k, row)] = qp.n[(row, k)];
+            }
+        }
         for k in 0..nv {
             self.g[k] = -(0..=k).map(|i| qp.r[(i, k)] * qp.c[i]).sum::<f64>();
             self.y[k] = (k..nv).map(|i| self.j[(k, i)] * qp.c[i]).sum();
@@ -184,7 +198,7 @@ impl QpSolver for ActiveSetQp {
             if p >= nc || self.is_active[p] || self.active.len() >= nv {
                 continue;
             }
-            self.project_normal(qp, p, nv);
+            self.project_normal(p, nv);
             if !self.is_dependent(self.active.len(), nv) {
                 self.add(p, 0.0, nv);
             }
@@ -214,7 +228,7 @@ impl QpSolver for ActiveSetQp {
                 if self.is_active[row] {
                     continue;
                 }
-                let slack = qp.s[row] - (0..nv).map(|k| qp.n[(row, k)] * self.y[k]).sum::<f64>();
+                let slack = self.slack(qp, row, nv);
                 if slack < worst {
                     worst = slack;
                     p = row;
@@ -230,7 +244,7 @@ impl QpSolver for ActiveSetQp {
                     return Err(QpError::MaxIterations(self.settings.max_iterations));
                 }
                 let q = self.active.len();
-                self.project_normal(qp, p, nv);
+                self.project_normal(p, nv);
                 for i in 0..q {
                     self.r[i] = self.d[i];
                 }
@@ -252,8 +266,7 @@ impl QpSolver for ActiveSetQp {
                     let o = self.outside_norm(q, nv);
                     o * o
                 };
-                let slack_p =
-                    qp.s[p] - (0..nv).map(|k| qp.n[(p, k)] * self.y[k]).sum::<f64>();
+                let slack_p = self.slack(qp, p, nv);
                 let t2 = if self.is_dependent(q, nv) {
                     f64::INFINITY
                 } else {
@@ -269,9 +282,12 @@ impl QpSolver for ActiveSetQp {
                 lambda_p += t;
                 if t2.is_finite() {
                     // z = J₂ d₂
-                    for k in 0..nv {
-                        let zk: f64 = (q..nv).map(|i| self.j[(k, i)] * self.d[i]).sum();
-                        self.y[k] += t * zk;
+                    let y = &mut self.y.as_mut_slice()[..nv];
+                    for i in q..nv {
+                        let f = t * self.d[i];
+                        for (yk, jk) in y.iter_mut().zip(column(&self.j, i, nv)) {
+                            *yk += f * jk;
+                        }
                     }
                 }
                 if t2 <= t1 {
@@ -288,4 +304,14 @@ impl QpSolver for ActiveSetQp {
         active.extend_from_slice(&self.active);
         Ok(stats)
     }
+}
+
+/// The first `len` entries of column `j` of a column-major matrix.
+fn column(m: &DMatrix<f64>, j: usize, len: usize) -> &[f64] {
+    let ld = m.nrows();
+    &m.as_slice()[j * ld..j * ld + len]
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }

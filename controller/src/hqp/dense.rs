@@ -197,12 +197,15 @@ pub(crate) fn givens(a: f64, b: f64) -> (f64, f64, f64) {
     }
 }
 
-/// Columns `i, k` of the leading `rows` rows of `m` ← `(c m_i + s m_k, −s m_i + c m_k)`.
+/// Columns `i < k` of the leading `rows` rows of `m` ← `(c m_i + s m_k, −s m_i + c m_k)`.
 pub(crate) fn rotate_columns(m: &mut DMatrix<f64>, rows: usize, i: usize, k: usize, c: f64, s: f64) {
-    for r in 0..rows {
-        let (a, b) = (m[(r, i)], m[(r, k)]);
-        m[(r, i)] = c * a + s * b;
-        m[(r, k)] = -s * a + c * b;
+    let ld = m.nrows();
+    let (left, right) = m.as_mut_slice().split_at_mut(k * ld);
+    let (ci, ck) = (&mut left[i * ld..i * ld + rows], &mut right[..rows]);
+    for (a, b) in ci.iter_mut().zip(ck.iter_mut()) {
+        let (x, y) = (*a, *b);
+        *a = c * x + s * y;
+        *b = -s * x + c * y;
     }
 }
 
