@@ -32,7 +32,11 @@ fn hqp(c: &mut Criterion) {
             })
         });
         // Criterion reports sample means; the tick budget needs the tail of single solves.
-        let runs = if backend == QpBackend::ActiveSet { 20_000 } else { 2_000 };
+        let runs = if backend == QpBackend::ActiveSet {
+            20_000
+        } else {
+            2_000
+        };
         let mut times: Vec<f64> = (0..runs)
             .map(|i| {
                 let x = if i % 2 == 0 { &x1 } else { &x1b };

@@ -201,8 +201,14 @@ fn active_set_agrees_with_clarabel_on_wbc_stacks() {
     let mut active_seen = 0;
     for seed in 0..40 {
         let (p, x1, z1) = wbc_like(&mut Rng::new(seed));
-        let a = solver(&p, QpBackend::ActiveSet).solve_with_top(&p, &x1, &z1).unwrap().clone();
-        let c = solver(&p, QpBackend::Clarabel).solve_with_top(&p, &x1, &z1).unwrap().clone();
+        let a = solver(&p, QpBackend::ActiveSet)
+            .solve_with_top(&p, &x1, &z1)
+            .unwrap()
+            .clone();
+        let c = solver(&p, QpBackend::Clarabel)
+            .solve_with_top(&p, &x1, &z1)
+            .unwrap()
+            .clone();
         for (la, lc) in a.levels.iter().zip(&c.levels) {
             assert!((la.objective - lc.objective).abs() <= 1e-6 * (1.0 + lc.objective));
             active_seen += la.active_constraints;
@@ -215,7 +221,10 @@ fn active_set_agrees_with_clarabel_on_wbc_stacks() {
             c.x
         );
     }
-    assert!(active_seen > 40, "the WBC-like stacks should have active inequalities");
+    assert!(
+        active_seen > 40,
+        "the WBC-like stacks should have active inequalities"
+    );
 }
 
 /// (d) Contradictory inequalities (x₀ ≤ −1 and x₀ ≥ 1) give positive slack, not an error,
@@ -239,14 +248,21 @@ fn infeasible_inequalities_give_positive_slack() {
         let sol = s.solve(&p).unwrap();
         // min over x₀ of (x₀+1)⁺² + (1−x₀)⁺² is 2 at x₀ = 0: slack norm √2.
         for lvl in &sol.levels {
-            assert!((lvl.slack_norm - 2f64.sqrt()).abs() < 1e-6, "{backend}: {lvl:?}");
+            assert!(
+                (lvl.slack_norm - 2f64.sqrt()).abs() < 1e-6,
+                "{backend}: {lvl:?}"
+            );
         }
         assert!(sol.x[0].abs() < 1e-6 && (sol.x[1] - 1.0).abs() < 1e-9);
         assert!((sol.x[2] - 2.0).abs() < 1e-6);
         // A violating closed-form top level: slack stays, bounded by what X_1* violates.
         let x1 = DVector::from_vec(vec![3.0, 0.0, 0.0]);
         let sol = s.solve_with_top(&p, &x1, &DMatrix::identity(3, 3)).unwrap();
-        assert!(sol.levels.iter().all(|l| l.slack_norm > 0.0 && l.slack_norm <= 4.0 + 1e-9));
+        assert!(
+            sol.levels
+                .iter()
+                .all(|l| l.slack_norm > 0.0 && l.slack_norm <= 4.0 + 1e-9)
+        );
     }
 }
 
@@ -265,7 +281,9 @@ fn rank_deficiency_and_exhausted_null_space_are_flagged() {
     // Level 2 repeats a row of level 1 (conflict) and adds a row dependent on level 1's.
     let mut a_dup = DMatrix::zeros(2, 4);
     a_dup.row_mut(0).copy_from(&a_top.row(0));
-    a_dup.row_mut(1).copy_from(&(a_top.row(1) * 2.0 - a_top.row(2)));
+    a_dup
+        .row_mut(1)
+        .copy_from(&(a_top.row(1) * 2.0 - a_top.row(2)));
     *p.task_mut(dup).a_mut() = a_dup;
     *p.task_mut(dup).b_mut() = rng.vector(2);
     // Two equal rows in one task: rank 1, and it consumes the last free direction.
@@ -299,8 +317,15 @@ fn warm_start_needs_at_most_one_change_after_a_small_perturbation() {
         let mut s = solver(&p, QpBackend::ActiveSet);
         s.solve_with_top(&p, &x1, &z1).unwrap();
         let again = s.solve_with_top(&p, &x1, &z1).unwrap();
-        total_active += again.levels.iter().map(|l| l.active_constraints).sum::<usize>();
-        assert!(again.levels.iter().all(|l| l.active_set_changes == 0), "{again:?}");
+        total_active += again
+            .levels
+            .iter()
+            .map(|l| l.active_constraints)
+            .sum::<usize>();
+        assert!(
+            again.levels.iter().all(|l| l.active_set_changes == 0),
+            "{again:?}"
+        );
         // X_1* = [q̈₀, 0, 0] (Eq. 16) moves in q̈₀ only.
         let mut x1p = x1.clone();
         for k in 0..7 {
@@ -312,5 +337,8 @@ fn warm_start_needs_at_most_one_change_after_a_small_perturbation() {
             assert!(l.active_set_changes <= 1, "seed {seed}: {l:?}");
         }
     }
-    assert!(total_active >= 20, "the stacks should have active inequalities");
+    assert!(
+        total_active >= 20,
+        "the stacks should have active inequalities"
+    );
 }

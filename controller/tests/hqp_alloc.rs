@@ -57,12 +57,19 @@ fn solves_do_not_allocate_after_construction() {
             task.b_mut()[0] += shift;
         }
         let sol = wbc.solve_with_top(&p, &x1, &z1).unwrap();
-        active += sol.levels.iter().map(|l| l.active_constraints).sum::<usize>();
+        active += sol
+            .levels
+            .iter()
+            .map(|l| l.active_constraints)
+            .sum::<usize>();
         plain.solve(&q).unwrap();
     }
     let after = allocations();
     assert_eq!(after - before, 0, "allocations during 200 solves");
     assert!(active > 0, "the inequality path was exercised");
     let probe = std::hint::black_box(vec![1u8; 8]);
-    assert!(allocations() > after && probe.len() == 8, "the counter counts");
+    assert!(
+        allocations() > after && probe.len() == 8,
+        "the counter counts"
+    );
 }

@@ -4,8 +4,7 @@
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus,
-    SupportedConeT,
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 use nalgebra::DVectorViewMut;
 
@@ -38,7 +37,12 @@ impl Default for ClarabelQp {
 }
 
 /// Column-major dense block to CSC, optionally only the upper triangle; exact zeros dropped.
-fn to_csc(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64, upper: bool) -> CscMatrix<f64> {
+fn to_csc(
+    rows: usize,
+    cols: usize,
+    at: impl Fn(usize, usize) -> f64,
+    upper: bool,
+) -> CscMatrix<f64> {
     let mut colptr = Vec::with_capacity(cols + 1);
     let mut rowval = Vec::new();
     let mut nzval = Vec::new();

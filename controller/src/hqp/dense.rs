@@ -198,7 +198,14 @@ pub(crate) fn givens(a: f64, b: f64) -> (f64, f64, f64) {
 }
 
 /// Columns `i < k` of the leading `rows` rows of `m` ← `(c m_i + s m_k, −s m_i + c m_k)`.
-pub(crate) fn rotate_columns(m: &mut DMatrix<f64>, rows: usize, i: usize, k: usize, c: f64, s: f64) {
+pub(crate) fn rotate_columns(
+    m: &mut DMatrix<f64>,
+    rows: usize,
+    i: usize,
+    k: usize,
+    c: f64,
+    s: f64,
+) {
     let ld = m.nrows();
     let (left, right) = m.as_mut_slice().split_at_mut(k * ld);
     let (ci, ck) = (&mut left[i * ld..i * ld + rows], &mut right[..rows]);
@@ -239,7 +246,13 @@ mod tests {
 
     #[test]
     fn triangular_inverse_and_solves_agree() {
-        let u = DMatrix::from_fn(4, 4, |i, j| if i <= j { 1.0 + (i + 2 * j) as f64 } else { 0.0 });
+        let u = DMatrix::from_fn(4, 4, |i, j| {
+            if i <= j {
+                1.0 + (i + 2 * j) as f64
+            } else {
+                0.0
+            }
+        });
         let mut inv = DMatrix::zeros(4, 4);
         upper_inverse(&u, 4, &mut inv);
         assert!((&u * &inv - DMatrix::identity(4, 4)).norm() < 1e-12);

@@ -5,12 +5,12 @@ use std::time::{Duration, Instant};
 
 use nalgebra::{DMatrix, DVector};
 
+use super::HqpError;
 use super::active_set::{ActiveSetQp, ActiveSetSettings};
 use super::clarabel_qp::ClarabelQp;
 use super::dense::{apply_qt, form_q, householder_qr, matmul};
 use super::formulation::HqpProblem;
 use super::qp::{LsQp, QpBackend, QpSolver};
-use super::HqpError;
 
 /// Numerical settings of the hierarchy.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -303,7 +303,11 @@ impl HqpSolver {
             return Err(mismatch("variables", self.vars, problem.vars()));
         }
         if problem.inequalities() != self.ineqs {
-            return Err(mismatch("inequality rows", self.ineqs, problem.inequalities()));
+            return Err(mismatch(
+                "inequality rows",
+                self.ineqs,
+                problem.inequalities(),
+            ));
         }
         if problem.tasks().len() != self.task_count {
             return Err(mismatch("tasks", self.task_count, problem.tasks().len()));
@@ -471,12 +475,7 @@ impl HqpSolver {
                 warm.clear();
                 warm.extend(ws.active.iter().map(|&a| ws.ids[a]));
                 // X_i* = X_{i−1}* + Z_{i−1} u (Eq. 10); Z_i = Z_{i−1} Q[:, k..r].
-                x.gemv(
-                    1.0,
-                    &ws.zq.view((0, 0), (n, r)),
-                    &ws.y.rows(0, r),
-                    1.0,
-                );
+                x.gemv(1.0, &ws.zq.view((0, 0), (n, r)), &ws.y.rows(0, r), 1.0);
                 for j in k..r {
                     for i in 0..n {
                         ws.z[(i, j - k)] = ws.zq[(i, j)];
