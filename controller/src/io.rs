@@ -1,29 +1,6 @@
 //! What the controller reads and writes each 2 ms tick (DESIGN.md: "Sensors are what the
 //! hardware has"): the robot's measurements in, four joint torques and diagnostics out.
 
-/// Index of a leg in every per-leg array: right first, as in the joint order of
-/// `models/biped.xml` (hip_r, knee_r, hip_l, knee_l).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Leg {
-    Right = 0,
-    Left = 1,
-}
-
-impl Leg {
-    /// The other leg.
-    pub fn other(self) -> Leg {
-        match self {
-            Leg::Right => Leg::Left,
-            Leg::Left => Leg::Right,
-        }
-    }
-
-    /// The index of this leg in per-leg arrays.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-}
-
 /// The measurements of one control tick (paper §3.2, §4.2).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sensors {
@@ -75,11 +52,5 @@ mod tests {
             let q = [(angle / 2.0).cos(), 0.0, (angle / 2.0).sin(), 0.0];
             assert!((pitch_from_quat(q) - angle).abs() < 1e-12, "{angle}");
         }
-    }
-
-    #[test]
-    fn legs_alternate() {
-        assert_eq!(Leg::Right.other(), Leg::Left);
-        assert_eq!(Leg::Left.other().index(), 0);
     }
 }

@@ -155,7 +155,10 @@ fn link_mujoco() -> Result {
         .ok_or_else(|| format!("no libmujoco.so.* in {}", site.display()))?;
     let dir = root.join(MUJOCO_LINK_DIR);
     fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    for name in ["libmujoco.so", library.file_name().and_then(|n| n.to_str()).unwrap()] {
+    for name in [
+        "libmujoco.so",
+        library.file_name().and_then(|n| n.to_str()).unwrap(),
+    ] {
         let link = dir.join(name);
         if fs::read_link(&link).ok().as_deref() == Some(library.as_path()) {
             continue;
@@ -173,7 +176,15 @@ fn cargo() -> Command {
 
 fn demo(args: &[String]) -> Result {
     run(cargo()
-        .args(["run", "--release", "--quiet", "-p", "slipwalk-sim", "--", "slip"])
+        .args([
+            "run",
+            "--release",
+            "--quiet",
+            "-p",
+            "slipwalk-sim",
+            "--",
+            "slip",
+        ])
         .args(args))
 }
 

@@ -1,0 +1,172 @@
+//! The controller's configuration: every parameter set with the paper's values as defaults,
+//! a preset per robot, and validation with messages a user can act on.
+
+use crate::estimator::EstimatorParams;
+use crate::gait::GaitParams;
+use crate::hqp::QpBackend;
+use crate::params::{RobotParams, SlipParams, TaskGains};
+use std::fmt;
+
+/// Everything [`crate::Controller::new`] needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Config {
+    /// The rigid-body robot (Table 2).
+    pub robot: RobotParams,
+    /// SLIP and foot placement (§2, Table 3); `slip.com_height` is the desired CoM height at
+    /// support switch (§4.1: 0.40 m).
+    pub slip: SlipParams,
+    /// Task gains (Table 3) and CoM acceleration limits (§4.1).
+    pub gains: TaskGains,
+    pub estimator: EstimatorParams,
+    pub gait: GaitParams,
+    /// Desired walking speed, m/s (0: keep standing).
+    pub speed: f64,
+    /// QP backend of the whole-body controller.
+    pub backend: QpBackend,
+    /// Lowest-priority torque smoothing ‖τ_{k+1} − τ_k‖² (§4.2, for the real robot).
+    pub torque_smoothing: bool,
+    /// Joint damping of the safe mode after a fall, N·m·s/rad.
+    pub fault_damping: f64,
+}
+
+/// A configuration value that cannot work, with the field's name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    pub field: &'static str,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "invalid config `{}`: {}", self.field, self.message)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn check(
+    field: &'static str,
+    ok: bool,
+    message: impl FnOnce() -> String,
+) -> Result<(), ConfigError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ConfigError {
+            field,
+            message: message(),
+        })
+    }
+}
+
+impl Config {
+    /// The paper's 4.87 kg robot walking at 0.3 m/s (§4.1).
+    pub fn paper() -> Self {
+        let robot = RobotParams::table2();
+        let mut slip = SlipParams::walking_robot();
+        slip.mass = robot.total_mass();
+        Self {
+            robot,
+            slip,
+            gains: TaskGains::default(),
+            estimator: EstimatorParams::default(),
+            gait: GaitParams::default(),
+            speed: 0.3,
+            backend: QpBackend::default(),
+            torque_smoothing: false,
+            fault_damping: 1.0,
+        }
+    }
+
+    /// The §4.1 large robot (1.2 m, 65 kg, `models/biped_large.xml`): the SLIP lengths scale
+    /// with the leg length, times with its square root, stiffness with mass / length and
+    /// damping with mass / √length (dynamic similarity).
+    pub fn large() -> Self {
+        let small = Self::paper();
+        let robot = RobotParams::large();
+        let length = robot.leg_length() / small.robot.leg_length();
+        let mass = robot.total_mass() / small.robot.total_mass();
+        let time = length.sqrt();
+        let mut slip = small.slip;
+        slip.mass = robot.total_mass();
+        slip.l_slack *= length;
+        slip.com_height *= length;
+        slip.l_ret *= length;
+        slip.t_swing *= time;
+        slip.max_step_duration *= time;
+        let scale = nalgebra::Vector4::new(mass / length, mass / length, mass / time, mass / time);
+        slip.initial_u = slip.initial_u.component_mul(&scale);
+        slip.bounds.lower = slip.bounds.lower.component_mul(&scale);
+        slip.bounds.upper = slip.bounds.upper.component_mul(&scale);
+        slip.foot.k_v *= time;
+        slip.foot.k_p *= time;
+        Self {
+            robot,
+            slip,
+            fault_damping: small.fault_damping * mass * time,
+            ..small
+        }
+    }
+
+    /// Checks every value a user can set.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.robot.validate().map_err(|e| ConfigError {
+            field: "robot",
+            message: e.to_string(),
+        })?;
+        self.gains.validate().map_err(|message| ConfigError {
+            field: "gains",
+            message,
+        })?;
+        let s = &self.slip;
+        check(
+            "speed",
+            self.speed.is_finite() && (0.0..=2.0).contains(&self.speed),
+            || format!("must be in [0, 2] m/s, got {}", self.speed),
+        )?;
+        check(
+            "slip.com_height",
+            s.com_height.is_finite() && s.com_height > 0.0 && s.com_height < s.l_slack,
+            || {
+                format!(
+                    "must be in (0, l_slack = {}) m, got {}",
+                    s.l_slack, s.com_height
+                )
+            },
+        )?;
+        check(
+            "slip.com_height",
+            s.com_height < self.robot.leg_length() + self.robot.torso.length,
+            || format!("{} m is taller than the robot", s.com_height),
+        )?;
+        check(
+            "slip.t_swing",
+            s.t_swing.is_finite() && s.t_swing > 4.0 * s.dt,
+            || format!("must exceed 4 control periods, got {} s", s.t_swing),
+        )?;
+        check("slip.mass", s.mass.is_finite() && s.mass > 0.0, || {
+            format!("must be > 0, got {}", s.mass)
+        })?;
+        check(
+            "estimator.dt",
+            (self.estimator.dt - s.dt).abs() < 1e-12,
+            || {
+                format!(
+                    "{} s differs from the SLIP period {} s",
+                    self.estimator.dt, s.dt
+                )
+            },
+        )?;
+        check(
+            "fault_damping",
+            self.fault_damping.is_finite() && self.fault_damping >= 0.0,
+            || format!("must be >= 0, got {}", self.fault_damping),
+        )
+    }
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self::paper()
+    }
+}

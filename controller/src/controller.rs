@@ -1,0 +1,191 @@
+//! [`Controller`]: what the robot measures in, four joint torques out, once per 2 ms tick
+//! (DESIGN.md). A tick estimates the base state, evaluates the rigid-body model there, lets the
+//! gait turn it into task references and solves the whole-body QP. It does not allocate.
+
+use crate::config::{Config, ConfigError};
+use crate::estimator::Estimator;
+use crate::gait::{Gait, TouchdownReport};
+use crate::io::{Sensors, Status};
+use crate::model::{Foot, ModelTerms, RobotModel, dof};
+use crate::wbc::{Wbc, WbcParams};
+use std::time::Instant;
+
+/// What a user wants to plot besides the torques.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Touchdowns handled so far.
+    pub step: u32,
+    /// The stance foot in single support.
+    pub stance: Option<Foot>,
+    /// Time since the last touchdown, s.
+    pub phase: f64,
+    /// The current spring `[ks1, ks2, b1, b2]` (N/m, N/m, N·s/m, N·s/m).
+    pub spring: [f64; 4],
+    /// Estimated CoM `[x, z, v_x, v_z]` (estimator frame: origin at the first stance foot).
+    pub com_estimate: [f64; 4],
+    /// CoM reference `[x, z, v_x, v_z]`, same frame.
+    pub com_reference: [f64; 4],
+    /// Swing-foot target `[x, z]`, same frame.
+    pub foot_target: [f64; 2],
+    /// Virtual spring length |CoM − stance foot|, m.
+    pub spring_length: f64,
+    /// Set on the tick a touchdown was handled.
+    pub touchdown: Option<TouchdownReport>,
+    /// Wall time of the whole tick, µs.
+    pub tick_us: f64,
+    /// Wall time of the whole-body QP, µs.
+    pub hqp_us: f64,
+}
+
+/// The controller's output of one tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Actuation {
+    /// Torques of [hip_r, knee_r, hip_l, knee_l], N·m, within the torque limit.
+    pub torque: [f64; 4],
+    pub status: Status,
+    pub diagnostics: Diagnostics,
+}
+
+/// The walking controller of the paper.
+pub struct Controller {
+    config: Config,
+    model: RobotModel,
+    estimator: Estimator,
+    gait: Gait,
+    wbc: Wbc,
+    terms: ModelTerms,
+}
+
+fn finite(s: &Sensors) -> bool {
+    s.joint_pos
+        .iter()
+        .chain(&s.joint_vel)
+        .chain(&s.imu_accel)
+        .chain([&s.time, &s.imu_pitch, &s.imu_pitch_rate])
+        .all(|v| v.is_finite())
+}
+
+impl Controller {
+    /// A controller for `config`, which is validated first.
+    pub fn new(config: Config) -> Result<Self, ConfigError> {
+        config.validate()?;
+        let model = RobotModel::new(&config.robot).map_err(|e| ConfigError {
+            field: "robot",
+            message: e.to_string(),
+        })?;
+        let mut wbc_params = WbcParams::for_robot(&config.robot);
+        wbc_params.gains = config.gains;
+        wbc_params.backend = config.backend;
+        wbc_params.torque_smoothing = config.torque_smoothing;
+        let wbc = Wbc::new(wbc_params).map_err(|e| ConfigError {
+            field: "gains",
+            message: e.to_string(),
+        })?;
+        Ok(Self {
+            estimator: Estimator::new(config.estimator, model.clone(), Foot::Right),
+            gait: Gait::new(config.gait, config.slip, config.speed),
+            model,
+            wbc,
+            terms: ModelTerms::default(),
+            config,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Back to the state after [`Controller::new`]: standing, initial spring, no estimate.
+    pub fn reset(&mut self) {
+        self.estimator.reset(Foot::Right);
+        self.gait.reset();
+        self.wbc.reset();
+    }
+
+    /// One control tick.
+    pub fn step(&mut self, sensors: &Sensors) -> Actuation {
+        let started = Instant::now();
+        let mut out = Actuation::default();
+        if !finite(sensors) {
+            out.status = Status::Fault;
+            return out;
+        }
+        let Ok(estimate) = self.estimator.update(sensors) else {
+            out.status = Status::Fault;
+            return out;
+        };
+        let (q, qd) = (estimate.q, estimate.qd);
+        if self.model.compute(&q, &qd, &mut self.terms).is_err() {
+            out.status = Status::Fault;
+            return out;
+        }
+        let command = self.gait.update(sensors.time, sensors.contact, &self.terms);
+        if let Some((foot, _)) = self.gait.stance_foot()
+            && foot != self.estimator.stance()
+        {
+            self.estimator.set_stance(foot);
+        }
+        let limit = self.config.robot.torque_limit;
+        let mut hqp_us = 0.0;
+        out.status = match command {
+            Some(cmd) => {
+                let solve_start = Instant::now();
+                let solved = self.wbc.solve(&self.terms, &cmd);
+                hqp_us = solve_start.elapsed().as_secs_f64() * 1e6;
+                match solved {
+                    Ok(result) => {
+                        for (t, r) in out.torque.iter_mut().zip(result.torque) {
+                            *t = r.clamp(-limit, limit);
+                        }
+                        let d = &mut out.diagnostics;
+                        d.com_reference = [
+                            cmd.com.position.x,
+                            cmd.com.position.y,
+                            cmd.com.velocity.x,
+                            cmd.com.velocity.y,
+                        ];
+                        if let Some((_, target)) = cmd.swing {
+                            d.foot_target = [target.position.x, target.position.y];
+                        }
+                        if self.gait.stance_foot().is_some() {
+                            Status::Walking
+                        } else {
+                            Status::Standing
+                        }
+                    }
+                    Err(_) => self.damp(&qd, &mut out.torque),
+                }
+            }
+            None => self.damp(&qd, &mut out.torque),
+        };
+        let d = &mut out.diagnostics;
+        let com = &self.terms.com;
+        d.step = self.gait.steps();
+        d.phase = self.gait.phase_time();
+        d.spring = (*self.gait.spring()).into();
+        d.com_estimate = [
+            com.position.x,
+            com.position.y,
+            com.velocity.x,
+            com.velocity.y,
+        ];
+        if let Some((foot, p)) = self.gait.stance_foot() {
+            d.stance = Some(foot);
+            d.spring_length = (com.position - p).norm();
+        }
+        d.touchdown = self.gait.touchdown().copied();
+        d.hqp_us = hqp_us;
+        d.tick_us = started.elapsed().as_secs_f64() * 1e6;
+        out
+    }
+
+    /// The safe mode: joint damping only, within the torque limit.
+    fn damp(&self, qd: &crate::model::Vector7, torque: &mut [f64; 4]) -> Status {
+        let limit = self.config.robot.torque_limit;
+        for (t, j) in torque.iter_mut().zip(dof::ACTUATED) {
+            *t = (-self.config.fault_damping * qd[j]).clamp(-limit, limit);
+        }
+        Status::Fault
+    }
+}

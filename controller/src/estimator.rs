@@ -1,0 +1,174 @@
+//! Floating-base state from what the robot measures (DESIGN.md, paper §3.2, §4.1): body pitch
+//! and pitch rate from the IMU, hip position and velocity from the stance leg's kinematics
+//! fused with the accelerometer, joint rates and gyro low-passed as §4.1 suggests.
+//!
+//! The stance foot is taken as fixed in the world, so the hip is at `anchor − r(q)` with r the
+//! foot relative to the hip, and moves at `−ṙ`. That kinematic velocity is fused with the
+//! integrated accelerometer by a complementary filter of time constant
+//! [`EstimatorParams::fusion_time_constant`]: the kinematics fix the low frequencies, the
+//! accelerometer smooths the step changes of ṙ at touchdown (contact chatter) and the noise of
+//! differentiated encoders. The IMU's lever arm (ω̇ × r, ω × ω × r) is neglected: it changes the
+//! accelerometer by ≲ 0.1 m/s² at walking pitch rates, and the kinematics correct it.
+
+use crate::io::Sensors;
+use crate::model::{Foot, ModelError, ModelTerms, RobotModel, Vector7, dof};
+use nalgebra::Vector2;
+
+/// Filter settings of the estimator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EstimatorParams {
+    /// Control period, s.
+    pub dt: f64,
+    /// Cut-off of the first-order low-pass on joint rates and the gyro, Hz.
+    pub rate_cutoff_hz: f64,
+    /// Time constant of the kinematics/accelerometer complementary filter, s.
+    pub fusion_time_constant: f64,
+}
+
+impl Default for EstimatorParams {
+    fn default() -> Self {
+        Self {
+            dt: 0.002,
+            rate_cutoff_hz: 60.0,
+            fusion_time_constant: 0.03,
+        }
+    }
+}
+
+/// The estimated generalized state, in the coordinates of `models/biped.xml`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// q = [x, z, pitch, hip_r, knee_r, hip_l, knee_l]: x, z of the hip in the estimator's
+    /// world frame (origin at the first stance foot).
+    pub q: Vector7,
+    /// q̇, same order.
+    pub qd: Vector7,
+}
+
+/// The base-state estimator. Allocation-free per tick.
+#[derive(Debug, Clone)]
+pub struct Estimator {
+    params: EstimatorParams,
+    model: RobotModel,
+    stance: Foot,
+    /// World position of the stance foot.
+    anchor: Vector2<f64>,
+    velocity: Vector2<f64>,
+    rates: [f64; 5],
+    started: bool,
+    relative: ModelTerms,
+    estimate: Estimate,
+}
+
+/// First-order low-pass gain for a cut-off `hz` at period `dt`.
+fn low_pass_gain(dt: f64, hz: f64) -> f64 {
+    let tau = 1.0 / (2.0 * std::f64::consts::PI * hz);
+    dt / (dt + tau)
+}
+
+impl Estimator {
+    /// An estimator for `model`, starting on `stance`.
+    pub fn new(params: EstimatorParams, model: RobotModel, stance: Foot) -> Self {
+        Self {
+            params,
+            model,
+            stance,
+            anchor: Vector2::zeros(),
+            velocity: Vector2::zeros(),
+            rates: [0.0; 5],
+            started: false,
+            relative: ModelTerms::default(),
+            estimate: Estimate {
+                q: Vector7::zeros(),
+                qd: Vector7::zeros(),
+            },
+        }
+    }
+
+    /// Forgets everything: the next update re-anchors on `stance` at the origin.
+    pub fn reset(&mut self, stance: Foot) {
+        self.stance = stance;
+        self.started = false;
+        self.velocity = Vector2::zeros();
+    }
+
+    /// The foot the estimate is anchored on.
+    pub fn stance(&self) -> Foot {
+        self.stance
+    }
+
+    /// World position of the anchored stance foot.
+    pub fn stance_foot(&self) -> Vector2<f64> {
+        self.anchor
+    }
+
+    /// Re-anchors on `foot` at its current estimated world position (support switch).
+    pub fn set_stance(&mut self, foot: Foot) {
+        if foot != self.stance && self.started {
+            let hip = Vector2::new(self.estimate.q[dof::X], self.estimate.q[dof::Z]);
+            self.anchor = hip + self.relative.foot(foot).position;
+        }
+        self.stance = foot;
+    }
+
+    /// The last estimate.
+    pub fn estimate(&self) -> &Estimate {
+        &self.estimate
+    }
+
+    /// Feet relative to the hip (world orientation), from the last update.
+    pub fn relative_terms(&self) -> &ModelTerms {
+        &self.relative
+    }
+
+    /// One tick: filters the rates, evaluates the legs' kinematics and fuses the
+    /// accelerometer. Fails only on non-finite sensor values.
+    pub fn update(&mut self, s: &Sensors) -> Result<&Estimate, ModelError> {
+        let raw = [
+            s.imu_pitch_rate,
+            s.joint_vel[0],
+            s.joint_vel[1],
+            s.joint_vel[2],
+            s.joint_vel[3],
+        ];
+        let a = low_pass_gain(self.params.dt, self.params.rate_cutoff_hz);
+        for (f, r) in self.rates.iter_mut().zip(raw) {
+            *f = if self.started { *f + a * (r - *f) } else { r };
+        }
+        let mut q = Vector7::zeros();
+        let mut qd = Vector7::zeros();
+        q[dof::PITCH] = s.imu_pitch;
+        qd[dof::PITCH] = self.rates[0];
+        for (k, j) in dof::ACTUATED.into_iter().enumerate() {
+            q[j] = s.joint_pos[k];
+            qd[j] = self.rates[k + 1];
+        }
+        // Hip at the origin and at rest: foot positions and velocities relative to the hip.
+        self.model.compute(&q, &qd, &mut self.relative)?;
+        let foot = self.relative.foot(self.stance);
+        if !self.started {
+            // Start with the hip above the world origin and the stance foot on z = 0.
+            self.anchor = Vector2::new(foot.position.x, 0.0);
+            self.velocity = -foot.velocity;
+            self.started = true;
+        }
+        let hip = self.anchor - foot.position;
+        let kinematic_velocity = -foot.velocity;
+        let (sin, cos) = s.imu_pitch.sin_cos();
+        let [fx, fz] = s.imu_accel;
+        let accel = Vector2::new(
+            cos * fx + sin * fz,
+            -sin * fx + cos * fz - self.model.params().gravity,
+        );
+        let dt = self.params.dt;
+        let blend = dt / (self.params.fusion_time_constant + dt);
+        self.velocity += accel * dt;
+        self.velocity += (kinematic_velocity - self.velocity) * blend;
+        q[dof::X] = hip.x;
+        q[dof::Z] = hip.y;
+        qd[dof::X] = self.velocity.x;
+        qd[dof::Z] = self.velocity.y;
+        self.estimate = Estimate { q, qd };
+        Ok(&self.estimate)
+    }
+}
