@@ -125,5 +125,8 @@
   <keyframe>
     <!-- standing: feet resting on z = 0, whole-body CoM straight above them (knees bent) -->
     <key name="stand" qpos="0 0.494456 0 -0.291327 0.491861 -0.291327 0.491861"/>
+    <!-- walk start: feet staggered (right foot 6 cm ahead of the left), hip at 94 % of the leg length, whole-body
+         CoM centred above the feet at x = 0 (the controller's start-up pose, see sim/) -->
+    <key name="walk_start" qpos="-0.0264339 0.47 0 -0.512045 0.764686 -0.25264 0.764686"/>
   </keyframe>
 </mujoco>

@@ -100,5 +100,8 @@
   <keyframe>
     <!-- standing: feet resting on z = 0, whole-body CoM straight above them (knees bent) -->
     <key name="stand" qpos="0 0.930778 0 -0.291324 0.491854 -0.291324 0.491854"/>
+    <!-- walk start: feet staggered (right foot 11.28 cm ahead of the left), hip at 94 % of the leg length, whole-body
+         CoM centred above the feet at x = 0 (the controller's start-up pose, see sim/) -->
+    <key name="walk_start" qpos="-0.0501121 0.8836 0 -0.515602 0.771443 -0.255841 0.771443"/>
   </keyframe>
 </mujoco>
