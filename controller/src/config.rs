@@ -65,6 +65,12 @@ impl Config {
         let robot = RobotParams::table2();
         let mut slip = SlipParams::walking_robot();
         slip.mass = robot.total_mass();
+        // §4.1 starts the optimization from 20 000 N/m and 100 N·s/m; with a constant slack
+        // length that spring throws the 4.87 kg mass into flight (static compression 2.4 mm,
+        // but l_slack − h = 5 cm), so the first return map has no touchdown and Eq. 7 cannot
+        // start. We start from the static equilibrium k = m g / (l_slack − h) instead.
+        let k = slip.mass * slip.gravity / (slip.l_slack - slip.com_height);
+        slip.initial_u = nalgebra::Vector4::new(k, k, 20.0, 20.0);
         Self {
             robot,
             slip,

@@ -7,8 +7,9 @@
 //! integrated accelerometer by a complementary filter of time constant
 //! [`EstimatorParams::fusion_time_constant`]: the kinematics fix the low frequencies, the
 //! accelerometer smooths the step changes of ṙ at touchdown (contact chatter) and the noise of
-//! differentiated encoders. The IMU's lever arm (ω̇ × r, ω × ω × r) is neglected: it changes the
-//! accelerometer by ≲ 0.1 m/s² at walking pitch rates, and the kinematics correct it.
+//! differentiated encoders. The accelerometer sits on the torso, `imu_position` above the hip:
+//! its lever arm (ω̇ × r + ω × (ω × r)) is removed with ω̇ differenced from the gyro — a hip
+//! torque of a few N·m gives the light torso hundreds of rad/s², tens of m/s² at the IMU.
 
 use crate::io::Sensors;
 use crate::model::{Foot, ModelError, ModelTerms, RobotModel, Vector7, dof};
@@ -55,6 +56,8 @@ pub struct Estimator {
     anchor: Vector2<f64>,
     velocity: Vector2<f64>,
     rates: [f64; 5],
+    /// The raw gyro of the last tick, for ω̇.
+    last_gyro: f64,
     started: bool,
     relative: ModelTerms,
     estimate: Estimate,
@@ -76,6 +79,7 @@ impl Estimator {
             anchor: Vector2::zeros(),
             velocity: Vector2::zeros(),
             rates: [0.0; 5],
+            last_gyro: 0.0,
             started: false,
             relative: ModelTerms::default(),
             estimate: Estimate {
@@ -150,17 +154,21 @@ impl Estimator {
             // Start with the hip above the world origin and the stance foot on z = 0.
             self.anchor = Vector2::new(foot.position.x, 0.0);
             self.velocity = -foot.velocity;
+            self.last_gyro = s.imu_pitch_rate;
             self.started = true;
         }
         let hip = self.anchor - foot.position;
         let kinematic_velocity = -foot.velocity;
-        let (sin, cos) = s.imu_pitch.sin_cos();
-        let [fx, fz] = s.imu_accel;
-        let accel = Vector2::new(
-            cos * fx + sin * fz,
-            -sin * fx + cos * fz - self.model.params().gravity,
-        );
         let dt = self.params.dt;
+        let (sin, cos) = s.imu_pitch.sin_cos();
+        let rotate = |v: Vector2<f64>| Vector2::new(cos * v.x + sin * v.y, -sin * v.x + cos * v.y);
+        let [fx, fz] = s.imu_accel;
+        let imu = rotate(Vector2::new(fx, fz)) - Vector2::new(0.0, self.model.params().gravity);
+        // Planar rotation about +y: ω̇ × r = ω̇ (r_z, −r_x), ω × (ω × r) = −ω² r.
+        let r = rotate(self.model.params().imu_position);
+        let (w, w_dot) = (s.imu_pitch_rate, (s.imu_pitch_rate - self.last_gyro) / dt);
+        self.last_gyro = s.imu_pitch_rate;
+        let accel = imu - w_dot * Vector2::new(r.y, -r.x) + w * w * r;
         let blend = dt / (self.params.fusion_time_constant + dt);
         self.velocity += accel * dt;
         self.velocity += (kinematic_velocity - self.velocity) * blend;

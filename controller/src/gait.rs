@@ -38,7 +38,9 @@ pub struct GaitParams {
     pub stand_time: f64,
     /// CoM acceleration of the start-up push, m/s².
     pub launch_accel: f64,
-    /// CoM speed at which the start-up push hands over to the first SLIP step, m/s.
+    /// Least CoM speed at which the start-up push hands over to the first SLIP step, m/s. The
+    /// push also goes on until the CoM can vault over the front (right) foot: with d the CoM's
+    /// distance behind it, v² ≥ 1.5 (g/h) d², the inverted pendulum's energy condition.
     pub launch_speed: f64,
     /// Steps over which the desired speed ramps up (§4.1: "in three steps").
     pub startup_steps: u32,
@@ -60,7 +62,7 @@ impl Default for GaitParams {
         Self {
             stand_time: 0.5,
             launch_accel: 1.0,
-            launch_speed: 0.1,
+            launch_speed: 0.15,
             startup_steps: 3,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
@@ -241,7 +243,11 @@ impl Gait {
             Phase::Launch => {
                 self.launch_velocity += self.params.launch_accel * dt;
                 self.hold.x += self.launch_velocity * dt;
-                if terms.com.velocity.x >= self.params.launch_speed {
+                let behind = (terms.foot(Foot::Right).position.x - terms.com.position.x).max(0.0);
+                let height = terms.com.position.y - terms.foot(Foot::Right).position.y;
+                let v = terms.com.velocity.x;
+                let vault = v * v >= 1.5 * self.slip.gravity / height * behind * behind;
+                if v >= self.params.launch_speed && vault {
                     self.begin_step(Foot::Right, terms);
                     return Some(self.step_command(terms));
                 }

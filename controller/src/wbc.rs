@@ -5,9 +5,14 @@
 //! The closed-form top level: with τ = 0 and F = 0, D q̈ + h = 0 gives X₁* = [−D⁻¹h, 0, 0];
 //! its null space is spanned by one column per actuated torque, [D⁻¹Bₖ; eₖ; 0], and one per
 //! contact-force component, [D⁻¹Jᵀₖ; 0; eₖ]. The floating-base entries of τ thus stay exactly
-//! 0 (B has zero rows there), so they need no inequality rows. Priorities below it, as the
-//! issue orders Table 1: contact (stance feet J q̈ = −J̇q̇; swing foot F = 0), CoM, swing foot,
-//! posture, and optionally torque smoothing ‖τ − τ_prev‖² (§4.2).
+//! 0 (B has zero rows there), so they need no inequality rows. Priorities below it, as Table 1
+//! has them: contact (stance feet J q̈ = −J̇q̇; swing foot F = 0), CoM, then swing foot *and*
+//! posture in one level (Table 1 gives both priority 4), and optionally torque smoothing
+//! ‖τ − τ_prev‖² (§4.2). One level for the two matters: in single support the 4 torques and 2
+//! contact forces leave, after contact and CoM, exactly the 2 directions the swing foot needs,
+//! so a separate posture level below it would have no freedom left and the torso would be free
+//! to absorb the swing leg's angular momentum. In one level the two trade off in least squares,
+//! the posture row scaled by [`WbcParams::posture_weight`].
 
 use crate::hqp::{HqpError, HqpProblem, HqpSettings, HqpSolver, LevelReport, QpBackend, TaskId};
 use crate::model::{Foot, ModelTerms, NV, dof};
@@ -53,6 +58,9 @@ pub struct WbcParams {
     pub torque_limit: f64,
     /// Friction coefficient μ (Eq. 15).
     pub friction: f64,
+    /// Weight of the posture row against the swing-foot rows in their shared level
+    /// (rad/s² against m/s²).
+    pub posture_weight: f64,
     /// Adds the lowest-priority ‖τ_{k+1} − τ_k‖² level (§4.2).
     pub torque_smoothing: bool,
     pub backend: QpBackend,
@@ -65,6 +73,7 @@ impl WbcParams {
             gains: TaskGains::default(),
             torque_limit: robot.torque_limit,
             friction: robot.friction,
+            posture_weight: 1.0,
             torque_smoothing: false,
             backend: QpBackend::default(),
         }
@@ -146,9 +155,9 @@ impl Wbc {
         let contact = add(&mut problem, "contact", 0, 4)?;
         let com = add(&mut problem, "com", 1, 2)?;
         let swing = add(&mut problem, "swing_foot", 2, 2)?;
-        let posture = add(&mut problem, "posture", 3, 1)?;
+        let posture = add(&mut problem, "posture", 2, 1)?;
         let smoothing = if params.torque_smoothing {
-            Some(add(&mut problem, "torque_smoothing", 4, 4)?)
+            Some(add(&mut problem, "torque_smoothing", 3, 4)?)
         } else {
             None
         };
@@ -360,18 +369,19 @@ impl Wbc {
         }
     }
 
-    /// Posture level: torso pitch (Eqs. 13–14).
+    /// Posture row: torso pitch (Eqs. 13–14), in the swing foot's level.
     fn write_posture(&mut self, terms: &ModelTerms, cmd: &WbcCommand) {
         let g = self.params.gains.posture;
         let p = &terms.posture;
         let [angle, rate, accel] = cmd.posture;
         let target = g.kp * (angle - p.angle) + g.kd * (rate - p.rate) + accel;
+        let w = self.params.posture_weight;
         let task = self.problem.task_mut(self.tasks.posture);
         let (a, b) = task_rows(task);
         for i in 0..NV {
-            a[(0, i)] = p.jacobian[(0, i)];
+            a[(0, i)] = w * p.jacobian[(0, i)];
         }
-        b[0] = target - p.jdot_qdot;
+        b[0] = w * (target - p.jdot_qdot);
     }
 }
 
