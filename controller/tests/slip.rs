@@ -153,7 +153,10 @@ fn solver_finds_a_known_optimum() {
         .0
         .touchdown;
     assert!((reached - target).amax() < 1e-9, "target not a fixed point");
-    let opt = StiffnessOptimizer::new(p, StiffnessSettings::default());
+    // A tight stopping tolerance: the default stops at 0.1 scale units.
+    let mut settings = StiffnessSettings::default();
+    settings.solver.residual_tolerance = 1e-6;
+    let opt = StiffnessOptimizer::new(p, settings);
     let r = opt.optimize(
         &x,
         &ctx,

@@ -2,11 +2,20 @@
 //! (`m = 10 kg`, `l_slack = 0.5 m`, 2 ms period), the stiffness re-optimized at every
 //! touchdown toward the next desired touchdown state.
 //!
-//! Desired touchdown state `X_d^n = [v_d(n), 0, h_d(n)]` ([`desired_touchdown`]):
-//! - velocity profile (as Fig. 4b, slow start then a steady walk): the walk starts at
-//!   touchdown 1 with `v_x = 0.1 m/s`; `v_d` rises linearly by 0.08 m/s per step to 0.5 m/s at
-//!   touchdown 6 and stays there;
+//! Desired touchdown state `X_d^n = [v_d(n), 0, h_d(n)]` ([`desired_touchdown`]; `v_y` is
+//! weighted 15 times less than `v_x`, see `ResidualScales`):
+//! - velocity profile (Fig. 4b: slow start, acceleration, steady walk; then a short
+//!   deceleration to show §2.4's stiffness claim both ways): 0.2 m/s at touchdown 1, +0.01 m/s
+//!   per step to 0.3 m/s (touchdown 11), held, then −0.01 m/s per step from touchdown 17 on.
+//!   Steeper ramps (0.015 m/s per step down, 0.04–0.08 up) were tried and are out of one
+//!   step's reach: the foot placement (Eq. 5) is fixed at the previous touchdown and the
+//!   stiffness alone moves `v_x` by only about 0.01 m/s per step;
 //! - height: 0.41 m for touchdowns 1–10, 0.40 m for 11–20.
+//!
+//! Before touchdown 1 the SLIP walks `lead_in_steps` unrecorded steps at `X_d^1`, so the walk
+//! starts from the (nearly) periodic gait at 0.2 m/s: Eq. 5's integral term needs a few steps
+//! to build the position lag that makes a step at constant speed reachable
+//! ([`StepContext::start`] has none, and its first steps are infeasible).
 //!
 //! The plant is the SLIP itself: each stance is [`ComReference`] ticked at the control period
 //! under the `u` in force, ending at its virtual touchdown (Eq. 6); the next step starts from
@@ -30,11 +39,15 @@ pub struct SlipExperiment {
     pub start_velocity: f64,
     /// Steady walking velocity (m/s).
     pub walk_velocity: f64,
-    /// Desired velocity increase per step while accelerating (m/s).
+    /// Desired velocity change per step while accelerating and decelerating (m/s).
     pub acceleration_per_step: f64,
+    /// First touchdown of the final deceleration (`steps + 1` or more: none).
+    pub deceleration_step: usize,
     /// Desired heights (m) before and from touchdown `height_switch_step` on.
     pub heights: (f64, f64),
     pub height_switch_step: usize,
+    /// Steps walked at `X_d^1` before touchdown 1 and not recorded (see the module doc).
+    pub lead_in_steps: usize,
 }
 
 impl Default for SlipExperiment {
@@ -42,11 +55,13 @@ impl Default for SlipExperiment {
         Self {
             params: SlipParams::fig4(),
             steps: 20,
-            start_velocity: 0.1,
-            walk_velocity: 0.5,
-            acceleration_per_step: 0.08,
+            start_velocity: 0.2,
+            walk_velocity: 0.3,
+            acceleration_per_step: 0.01,
+            deceleration_step: 17,
             heights: (0.41, 0.40),
             height_switch_step: 11,
+            lead_in_steps: 10,
         }
     }
 }
@@ -54,13 +69,16 @@ impl Default for SlipExperiment {
 impl SlipExperiment {
     /// `X_d^n` for touchdown `n ≥ 1`.
     pub fn desired(&self, n: usize) -> TouchdownState {
-        let ramp = self.start_velocity + self.acceleration_per_step * (n as f64 - 1.0);
+        let a = self.acceleration_per_step;
+        let up = (self.start_velocity + a * (n as f64 - 1.0)).min(self.walk_velocity);
+        let down = self.walk_velocity - a * (n as f64 + 1.0 - self.deceleration_step as f64);
+        let v = up.min(down);
         let height = if n < self.height_switch_step {
             self.heights.0
         } else {
             self.heights.1
         };
-        desired_touchdown(ramp.min(self.walk_velocity), height)
+        desired_touchdown(v, height)
     }
 }
 
@@ -144,24 +162,35 @@ pub fn run(experiment: &SlipExperiment) -> Result<SlipRun, RunError> {
     let mut max_leg = context.x_offset.hypot(x[2]);
     let mut steps = Vec::with_capacity(experiment.steps);
     let mut ticks = Vec::new();
-    for n in 1..=experiment.steps {
-        let desired_now = if n == 1 { x } else { experiment.desired(n) };
+    for k in 0..experiment.lead_in_steps + experiment.steps {
+        let recorded = k >= experiment.lead_in_steps;
+        let n = (k + 1).saturating_sub(experiment.lead_in_steps);
+        let desired_now = if n <= 1 {
+            experiment.desired(1)
+        } else {
+            experiment.desired(n)
+        };
         let target = experiment.desired(n + 1);
+        if k == experiment.lead_in_steps {
+            (t0, foot_x) = (0.0, 0.0);
+        }
         let start = Instant::now();
         let result = optimizer.optimize(&x, &context, &target, &u);
         let solve_us = start.elapsed().as_secs_f64() * 1e6;
         u = result.u_or(&u);
-        steps.push(StepRecord {
-            n,
-            t: t0,
-            achieved: x,
-            desired: desired_now,
-            u,
-            solve_us,
-            status: result.status(),
-            residual: result.residual_norm().unwrap_or(f64::NAN),
-            max_leg_length: max_leg,
-        });
+        if recorded {
+            steps.push(StepRecord {
+                n,
+                t: t0,
+                achieved: x,
+                desired: desired_now,
+                u,
+                solve_us,
+                status: result.status(),
+                residual: result.residual_norm().unwrap_or(f64::NAN),
+                max_leg_length: max_leg,
+            });
+        }
         let mut reference = ComReference::new(&params, &x, &context, &u, &target)
             .map_err(|error| RunError::Stance { step: n, error })?;
         let record = |s: &slipwalk::slip::ComSample, foot_x: f64| {
@@ -182,7 +211,9 @@ pub fn run(experiment: &SlipExperiment) -> Result<SlipRun, RunError> {
                 b,
             }
         };
-        ticks.push(record(&reference.sample(), foot_x));
+        if recorded {
+            ticks.push(record(&reference.sample(), foot_x));
+        }
         let max_ticks = (params.max_step_duration / params.dt).ceil() as usize;
         let mut touchdown = None;
         for _ in 0..max_ticks {
@@ -193,7 +224,9 @@ pub fn run(experiment: &SlipExperiment) -> Result<SlipRun, RunError> {
                 touchdown = Some(*td);
                 break;
             }
-            ticks.push(record(&sample, foot_x));
+            if recorded {
+                ticks.push(record(&sample, foot_x));
+            }
         }
         let td = touchdown.ok_or(RunError::NoTouchdown { step: n })?;
         // The new stance foot is ζ_x ahead of the CoM at touchdown.

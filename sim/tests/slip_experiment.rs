@@ -20,11 +20,10 @@ fn step_table_snapshot() {
     insta::assert_snapshot!(table.join("\n"));
 }
 
-/// Issue 2's expected outcome. NOT MET by this implementation (see the README's SLIP section):
-/// from Eq. 5's foot placement the step decelerates whatever u, so the ramp and the height
-/// change are out of one step's reach.
+/// Issue 2's expected outcome: every step converges, from touchdown 2 on `v_x` within
+/// 0.01 m/s and `h` within 2 mm of the desired touchdown state, the leg shorter than `l_slack`;
+/// `ks1 < ks2` on average while accelerating and the reverse while decelerating (§2.4).
 #[test]
-#[ignore = "issue 2 expectation not met: every step converges / 0.01 m/s / 2 mm (see README)"]
 fn expected_outcome() {
     let r = run(&SlipExperiment::default()).unwrap();
     let m = metrics(&r);
@@ -32,4 +31,11 @@ fn expected_outcome() {
     assert!(m.max_velocity_error <= 0.01, "{}", m.max_velocity_error);
     assert!(m.max_height_error <= 0.002, "{}", m.max_height_error);
     assert!(m.max_leg_length < 0.5);
+    let mean_dk = |range: std::ops::Range<usize>| {
+        let n = range.len() as f64;
+        range.map(|i| r.steps[i].u[1] - r.steps[i].u[0]).sum::<f64>() / n
+    };
+    // Steps 1–9 optimize toward a faster touchdown, steps 17–20 toward a slower one.
+    assert!(mean_dk(0..9) > 0.0, "accelerating: ks2 - ks1 = {}", mean_dk(0..9));
+    assert!(mean_dk(16..20) < 0.0, "decelerating: ks2 - ks1 = {}", mean_dk(16..20));
 }

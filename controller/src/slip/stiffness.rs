@@ -2,9 +2,13 @@
 //! the step and `lower ≤ u ≤ upper`.
 //!
 //! Residual (dimensionless, [`ResidualScales`]):
-//! `r = [Δv_x/σ_v, Δv_y/σ_v, Δh/σ_h, max(0, l_max − (l_slack − margin))/σ_l]`, with the
+//! `r = [Δv_x/σ_v, Δv_y/σ_vy, Δh/σ_h, max(0, l_max − (l_slack − margin))/σ_l]`, with the
 //! default `σ_v = 0.01 m/s`, `σ_h = 2 mm` (the tracking tolerances of the §2.4 experiment, so
-//! `|r_i| = 1` is "at tolerance" in both units) and `σ_l = 0.1 mm`. The leg-length constraint
+//! `|r_i| = 1` is "at tolerance" in both units), `σ_vy = 0.15 m/s` and `σ_l = 0.1 mm`.
+//! `v_y` is weighted 15 times less than `v_x`: a ~0.2 s stance that had to start and end at
+//! `h_d` with `v_y = 0` would pin the vertical motion to the spring's equilibrium (a vertical
+//! period at `k ≈ m g/(l_slack − h)` is ≈ 0.6 s) and leave `u` no freedom to change `v_x`; in
+//! SLIP walking the CoM descends at touchdown. The 20-step run's `v_y` error is reported. The leg-length constraint
 //! is the fourth residual: an exterior penalty on the longest stance leg over the step's
 //! ticks, zero while the leg stays `margin` (1 mm) short of `l_slack`. Its weight makes a
 //! 0.1 mm excursion into the margin cost as much as the whole velocity tolerance, so the
@@ -28,8 +32,10 @@ pub fn desired_touchdown(vx: f64, height: f64) -> TouchdownState {
 /// Units of one residual (see the module doc).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResidualScales {
-    /// `σ_v` (m/s) for `v_x` and `v_y`.
+    /// `σ_v` (m/s) for `v_x`.
     pub velocity: f64,
+    /// `σ_vy` (m/s) for `v_y`.
+    pub vertical_velocity: f64,
     /// `σ_h` (m).
     pub height: f64,
     /// `σ_l` (m) for the leg-length penalty.
@@ -40,6 +46,7 @@ impl Default for ResidualScales {
     fn default() -> Self {
         Self {
             velocity: 0.01,
+            vertical_velocity: 0.15,
             height: 0.002,
             leg_length: 1e-4,
         }
@@ -52,7 +59,8 @@ pub struct StiffnessSettings {
     pub scales: ResidualScales,
     /// The penalty starts at `l_slack − leg_margin` (m).
     pub leg_margin: f64,
-    /// A solution is accepted when every target residual is within this many scale units
+    /// The solver stops at `‖r‖ ≤ 0.1` (1 mm/s, 0.2 mm): well inside the acceptance, and few
+    /// iterations. A solution is accepted when every target residual is within this many scale units
     /// (1 = within 0.01 m/s and 2 mm) and `l_max < l_slack`.
     pub acceptance: f64,
     pub solver: LmSettings,
@@ -65,7 +73,7 @@ impl Default for StiffnessSettings {
             leg_margin: 1e-3,
             acceptance: 1.0,
             solver: LmSettings {
-                residual_tolerance: 1e-3,
+                residual_tolerance: 0.1,
                 ..LmSettings::default()
             },
         }
@@ -186,7 +194,7 @@ impl LeastSquaresProblem<4, 4> for Problem<'_> {
         let (prediction, jacobian) =
             return_map(self.params, self.touchdown, self.context, u, self.desired)?;
         let sc = &self.settings.scales;
-        let weights = [sc.velocity, sc.velocity, sc.height].map(f64::recip);
+        let weights = [sc.velocity, sc.vertical_velocity, sc.height].map(f64::recip);
         let mut r = Vector4::zeros();
         let mut j = Matrix4::zeros();
         for i in 0..3 {
