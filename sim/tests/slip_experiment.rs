@@ -33,9 +33,20 @@ fn expected_outcome() {
     assert!(m.max_leg_length < 0.5);
     let mean_dk = |range: std::ops::Range<usize>| {
         let n = range.len() as f64;
-        range.map(|i| r.steps[i].u[1] - r.steps[i].u[0]).sum::<f64>() / n
+        range
+            .map(|i| r.steps[i].u[1] - r.steps[i].u[0])
+            .sum::<f64>()
+            / n
     };
     // Steps 1–9 optimize toward a faster touchdown, steps 17–20 toward a slower one.
-    assert!(mean_dk(0..9) > 0.0, "accelerating: ks2 - ks1 = {}", mean_dk(0..9));
-    assert!(mean_dk(16..20) < 0.0, "decelerating: ks2 - ks1 = {}", mean_dk(16..20));
+    assert!(
+        mean_dk(0..9) > 0.0,
+        "accelerating: ks2 - ks1 = {}",
+        mean_dk(0..9)
+    );
+    assert!(
+        mean_dk(16..20) < 0.0,
+        "decelerating: ks2 - ks1 = {}",
+        mean_dk(16..20)
+    );
 }
