@@ -52,7 +52,7 @@
       <geom type="capsule" contype="0" conaffinity="0" rgba="0.35 0.45 0.6 1"/>
     </default>
     <default class="foot">
-      <geom type="sphere" contype="2" conaffinity="1" condim="3" priority="1"
+      <geom type="sphere" contype="2" conaffinity="1" condim="3" priority="1" solref="0.002 1"
             friction="0.7 0.005 0.0001" rgba="0.15 0.15 0.15 1"/>
     </default>
   </default>

@@ -96,6 +96,11 @@ impl Controller {
         &self.config
     }
 
+    /// The whole-body controller, for its level reports.
+    pub fn wbc(&self) -> &Wbc {
+        &self.wbc
+    }
+
     /// Back to the state after [`Controller::new`]: standing, initial spring, no estimate.
     pub fn reset(&mut self) {
         self.estimator.reset(Foot::Right);

@@ -30,7 +30,7 @@ impl Default for EstimatorParams {
     fn default() -> Self {
         Self {
             dt: 0.002,
-            rate_cutoff_hz: 60.0,
+            rate_cutoff_hz: 100000.0,
             fusion_time_constant: 0.03,
         }
     }

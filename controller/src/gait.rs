@@ -25,7 +25,7 @@ use crate::params::SlipParams;
 use crate::slip::foot_placement::FootPlacement;
 use crate::slip::{
     ComReference, ComSample, LegMotion, SpringParams, StanceState, StepContext, StiffnessOptimizer,
-    StiffnessResult, StiffnessSettings, TouchdownState, desired_touchdown,
+    StiffnessSettings, TouchdownState, desired_touchdown,
 };
 use crate::wbc::{PointReference, WbcCommand};
 use nalgebra::Vector2;
@@ -38,12 +38,18 @@ pub struct GaitParams {
     pub stand_time: f64,
     /// CoM acceleration of the start-up push, m/s².
     pub launch_accel: f64,
-    /// Least CoM speed at which the start-up push hands over to the first SLIP step, m/s. The
-    /// push also goes on until the CoM can vault over the front (right) foot: with d the CoM's
-    /// distance behind it, v² ≥ 1.5 (g/h) d², the inverted pendulum's energy condition.
+    /// CoM speed of the start-up push, m/s: the push accelerates to it, holds it, and hands
+    /// over to the first SLIP step when the CoM is within [`GaitParams::launch_lead`] of the
+    /// front (right) foot.
     pub launch_speed: f64,
+    /// Distance of the CoM behind the front foot at which the push ends, m.
+    pub launch_lead: f64,
     /// Steps over which the desired speed ramps up (§4.1: "in three steps").
     pub startup_steps: u32,
+    /// Largest change of the desired touchdown speed from the measured one in one step, m/s:
+    /// the spring alone moves v_x by ~1 cm/s per step (see the `slip` experiment), Eq. 5's
+    /// foot placement does the rest, so a target beyond this is unreachable for Eq. 7.
+    pub max_speed_change: f64,
     /// A swing-foot contact counts only after this fraction of T_sw.
     pub min_swing_fraction: f64,
     /// Ticks the contact switch must stay closed to count (debounce of touchdown chatter).
@@ -62,8 +68,10 @@ impl Default for GaitParams {
         Self {
             stand_time: 0.5,
             launch_accel: 1.0,
-            launch_speed: 0.15,
+            launch_speed: 0.2,
+            launch_lead: 0.005,
             startup_steps: 3,
+            max_speed_change: 0.05,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
             late_descent_speed: 0.3,
@@ -241,19 +249,20 @@ impl Gait {
                 ))
             }
             Phase::Launch => {
-                self.launch_velocity += self.params.launch_accel * dt;
+                let accel = if self.launch_velocity < self.params.launch_speed {
+                    self.params.launch_accel
+                } else {
+                    0.0
+                };
+                self.launch_velocity += accel * dt;
                 self.hold.x += self.launch_velocity * dt;
-                let behind = (terms.foot(Foot::Right).position.x - terms.com.position.x).max(0.0);
-                let height = terms.com.position.y - terms.foot(Foot::Right).position.y;
-                let v = terms.com.velocity.x;
-                let vault = v * v >= 1.5 * self.slip.gravity / height * behind * behind;
-                if v >= self.params.launch_speed && vault {
+                let behind = terms.foot(Foot::Right).position.x - terms.com.position.x;
+                if behind <= self.params.launch_lead {
                     self.begin_step(Foot::Right, terms);
                     return Some(self.step_command(terms));
                 }
                 let v = Vector2::new(self.launch_velocity, 0.0);
-                let a = Vector2::new(self.params.launch_accel, 0.0);
-                Some(double_support(self.hold, v, a))
+                Some(double_support(self.hold, v, Vector2::new(accel, 0.0)))
             }
             Phase::Step(_) => {
                 let step = self.step.as_mut().expect("a step is in progress");
@@ -301,15 +310,15 @@ impl Gait {
             },
             position_error: self.position_error,
         };
-        let vd = self.desired_speed(self.steps + 1);
-        let desired = desired_touchdown(vd, self.slip.com_height);
+        // Eq. 5 places the foot for the commanded speed; Eq. 7 aims at what one step can reach.
+        let target = self.desired_speed(self.steps + 1);
+        let change = self.params.max_speed_change;
+        let reachable = v.x + (target - v.x).clamp(-change, change);
+        let desired = desired_touchdown(reachable, self.slip.com_height);
         let started = Instant::now();
         let result = self.optimizer.optimize(&x, &context, &desired, &self.u);
         let solve_us = started.elapsed().as_secs_f64() * 1e6;
-        self.u = match &result {
-            StiffnessResult::Converged(s) | StiffnessResult::IterationLimit(s) => s.u,
-            StiffnessResult::Infeasible { .. } => self.u,
-        };
+        self.u = result.u_or(&self.u);
         self.touchdown = Some(TouchdownReport {
             state: [x[0], x[1], x[2]],
             desired: [desired[0], desired[1], desired[2]],
@@ -323,7 +332,7 @@ impl Gait {
         };
         let law = FootPlacement {
             gains: self.slip.foot,
-            desired_vx: vd,
+            desired_vx: target,
             position_error: context.position_error,
             x_touchdown: context.x_offset,
         };

@@ -5,14 +5,19 @@
 //! The closed-form top level: with τ = 0 and F = 0, D q̈ + h = 0 gives X₁* = [−D⁻¹h, 0, 0];
 //! its null space is spanned by one column per actuated torque, [D⁻¹Bₖ; eₖ; 0], and one per
 //! contact-force component, [D⁻¹Jᵀₖ; 0; eₖ]. The floating-base entries of τ thus stay exactly
-//! 0 (B has zero rows there), so they need no inequality rows. Priorities below it, as Table 1
-//! has them: contact (stance feet J q̈ = −J̇q̇; swing foot F = 0), CoM, then swing foot *and*
-//! posture in one level (Table 1 gives both priority 4), and optionally torque smoothing
-//! ‖τ − τ_prev‖² (§4.2). One level for the two matters: in single support the 4 torques and 2
-//! contact forces leave, after contact and CoM, exactly the 2 directions the swing foot needs,
-//! so a separate posture level below it would have no freedom left and the torso would be free
-//! to absorb the swing leg's angular momentum. In one level the two trade off in least squares,
-//! the posture row scaled by [`WbcParams::posture_weight`].
+//! 0 (B has zero rows there), so they need no inequality rows.
+//!
+//! The levels below it: contact (stance feet J q̈ = −J̇q̇; a swing foot carries F = 0), CoM
+//! height, torso posture, swing foot, CoM x, and optionally torque smoothing ‖τ − τ_prev‖²
+//! (§4.2). This departs from Table 1 (contact, CoM, swing foot / posture), which a point-footed
+//! robot cannot follow in single support: with no ankle torque the CoM's horizontal
+//! acceleration is fixed by gravity's moment about the stance foot up to the rate of
+//! centroidal angular momentum, which only the light torso (0.0165 kg·m² about the hip) and
+//! the swing leg can supply. With the CoM x task above the posture, the WBC spins the torso to
+//! hold it (measured in MuJoCo: 0.8 rad of pitch within 0.15 s of the first step) and the robot
+//! falls. Below the swing foot, CoM x is exact in double support (two contacts leave the
+//! freedom) and follows the SLIP's own pendulum dynamics in single support; the stance's CoM
+//! velocity error is what the touchdown re-optimization and Eq. 5 correct (§2.4).
 
 use crate::hqp::{HqpError, HqpProblem, HqpSettings, HqpSolver, LevelReport, QpBackend, TaskId};
 use crate::model::{Foot, ModelTerms, NV, dof};
@@ -58,9 +63,9 @@ pub struct WbcParams {
     pub torque_limit: f64,
     /// Friction coefficient μ (Eq. 15).
     pub friction: f64,
-    /// Weight of the posture row against the swing-foot rows in their shared level
-    /// (rad/s² against m/s²).
-    pub posture_weight: f64,
+    /// Radius of the foot sphere, m: the contact constraint and the contact force act at the
+    /// sphere's lowest point, which rolls, not at the model's foot point (its centre).
+    pub foot_radius: f64,
     /// Adds the lowest-priority ‖τ_{k+1} − τ_k‖² level (§4.2).
     pub torque_smoothing: bool,
     pub backend: QpBackend,
@@ -73,7 +78,7 @@ impl WbcParams {
             gains: TaskGains::default(),
             torque_limit: robot.torque_limit,
             friction: robot.friction,
-            posture_weight: 1.0,
+            foot_radius: robot.foot_radius,
             torque_smoothing: false,
             backend: QpBackend::default(),
         }
@@ -116,9 +121,10 @@ impl std::error::Error for WbcError {}
 
 struct Tasks {
     contact: TaskId,
-    com: TaskId,
-    swing: TaskId,
+    com_z: TaskId,
     posture: TaskId,
+    swing: TaskId,
+    com_x: TaskId,
     smoothing: Option<TaskId>,
 }
 
@@ -153,11 +159,12 @@ impl Wbc {
             p.add_task(name, priority, rows).map_err(WbcError::Hqp)
         };
         let contact = add(&mut problem, "contact", 0, 4)?;
-        let com = add(&mut problem, "com", 1, 2)?;
-        let swing = add(&mut problem, "swing_foot", 2, 2)?;
+        let com_z = add(&mut problem, "com_z", 1, 1)?;
         let posture = add(&mut problem, "posture", 2, 1)?;
+        let swing = add(&mut problem, "swing_foot", 3, 2)?;
+        let com_x = add(&mut problem, "com_x", 4, 1)?;
         let smoothing = if params.torque_smoothing {
-            Some(add(&mut problem, "torque_smoothing", 3, 4)?)
+            Some(add(&mut problem, "torque_smoothing", 5, 4)?)
         } else {
             None
         };
@@ -168,9 +175,10 @@ impl Wbc {
             solver,
             tasks: Tasks {
                 contact,
-                com,
-                swing,
+                com_z,
                 posture,
+                swing,
+                com_x,
                 smoothing,
             },
             x1: DVector::zeros(VARS),
@@ -190,6 +198,11 @@ impl Wbc {
     /// The settings.
     pub fn params(&self) -> &WbcParams {
         &self.params
+    }
+
+    /// The output of the last solve.
+    pub fn output(&self) -> &WbcOutput {
+        &self.output
     }
 
     /// The level reports of the last solve (residual, slack, active set, time per level).
@@ -287,11 +300,13 @@ impl Wbc {
             self.z1.view_mut((0, k), (NV, 1)).copy_from(&chol.solve(&e));
             self.z1[(TAU + j, k)] = 1.0;
         }
+        let r = self.params.foot_radius;
         for foot in Foot::BOTH {
-            let jac = &terms.foot(foot).jacobian;
             for axis in 0..2 {
                 let col = 4 + 2 * foot.index() + axis;
-                let jt = jac.row(axis).transpose();
+                let jt = crate::model::Vector7::from_fn(|i, _| {
+                    contact_jacobian(terms, foot, r, axis, i)
+                });
                 self.z1
                     .view_mut((0, col), (NV, 1))
                     .copy_from(&chol.solve(&jt));
@@ -304,6 +319,7 @@ impl Wbc {
     /// Contact level: a stance foot does not accelerate (J q̈ = −J̇q̇), a swing foot carries
     /// no force (F = 0).
     fn write_contact(&mut self, terms: &ModelTerms, cmd: &WbcCommand) {
+        let r = self.params.foot_radius;
         let task = self.problem.task_mut(self.tasks.contact);
         let (a, b) = task_rows(task);
         for foot in Foot::BOTH {
@@ -312,7 +328,7 @@ impl Wbc {
                 let row = 2 * foot.index() + axis;
                 if cmd.stance[foot.index()] {
                     for i in 0..NV {
-                        a[(row, i)] = f.jacobian[(axis, i)];
+                        a[(row, i)] = contact_jacobian(terms, foot, r, axis, i);
                     }
                     b[row] = -f.jdot_qdot[axis];
                 } else {
@@ -323,7 +339,7 @@ impl Wbc {
         }
     }
 
-    /// CoM level (Eqs. 13–14), the task acceleration clamped to §4.1's limits.
+    /// CoM x and z levels (Eqs. 13–14), the task acceleration clamped to §4.1's limits.
     fn write_com(&mut self, terms: &ModelTerms, cmd: &WbcCommand) {
         let limit = self.params.gains.com_accel_limit;
         let raw = pd(
@@ -337,13 +353,12 @@ impl Wbc {
             raw.y.clamp(-limit.y, limit.y),
         );
         self.output.com_accel = accel;
-        let task = self.problem.task_mut(self.tasks.com);
-        let (a, b) = task_rows(task);
-        for axis in 0..2 {
+        for (axis, id) in [self.tasks.com_x, self.tasks.com_z].into_iter().enumerate() {
+            let (a, b) = task_rows(self.problem.task_mut(id));
             for i in 0..NV {
-                a[(axis, i)] = terms.com.jacobian[(axis, i)];
+                a[(0, i)] = terms.com.jacobian[(axis, i)];
             }
-            b[axis] = accel[axis] - terms.com.jdot_qdot[axis];
+            b[0] = accel[axis] - terms.com.jdot_qdot[axis];
         }
     }
 
@@ -369,19 +384,35 @@ impl Wbc {
         }
     }
 
-    /// Posture row: torso pitch (Eqs. 13–14), in the swing foot's level.
+    /// Posture level: torso pitch (Eqs. 13–14).
     fn write_posture(&mut self, terms: &ModelTerms, cmd: &WbcCommand) {
         let g = self.params.gains.posture;
         let p = &terms.posture;
         let [angle, rate, accel] = cmd.posture;
         let target = g.kp * (angle - p.angle) + g.kd * (rate - p.rate) + accel;
-        let w = self.params.posture_weight;
         let task = self.problem.task_mut(self.tasks.posture);
         let (a, b) = task_rows(task);
         for i in 0..NV {
-            a[(0, i)] = w * p.jacobian[(0, i)];
+            a[(0, i)] = p.jacobian[(0, i)];
         }
-        b[0] = w * (target - p.jdot_qdot);
+        b[0] = target - p.jdot_qdot;
+    }
+}
+
+/// Row `axis` of the Jacobian of the material point at the bottom of `foot`'s sphere of radius
+/// `r`: the centre's, plus ω_shank × (0, −r), i.e. −r ω_shank on x (ω_shank = pitch + hip +
+/// knee rates of that leg). Its J̇q̇ differs from the centre's by ω² r on z, which is below
+/// 0.1 m/s² at walking rates and neglected.
+fn contact_jacobian(terms: &ModelTerms, foot: Foot, r: f64, axis: usize, i: usize) -> f64 {
+    let centre = terms.foot(foot).jacobian[(axis, i)];
+    let (hip, knee) = match foot {
+        Foot::Right => (dof::HIP_R, dof::KNEE_R),
+        Foot::Left => (dof::HIP_L, dof::KNEE_L),
+    };
+    if axis == 0 && (i == dof::PITCH || i == hip || i == knee) {
+        centre - r
+    } else {
+        centre
     }
 }
 

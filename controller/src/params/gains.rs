@@ -36,7 +36,10 @@ impl Default for TaskGains {
                 kp: Vector2::new(600.0, 600.0),
                 kd: Vector2::new(35.0, 35.0),
             },
-            posture: PdGains { kp: 50.0, kd: 5.5 },
+            posture: PdGains {
+                kp: 400.0,
+                kd: 40.0,
+            },
             com_accel_limit: Vector2::new(10.0, 8.0),
         }
     }
