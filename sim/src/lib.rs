@@ -1,6 +1,18 @@
 //! Scenarios, metrics and plots of the `slipwalk` binary.
 
+pub mod actuator_map;
 pub mod csv;
+pub mod fall;
+pub mod ground_truth;
+pub mod name_binding;
 pub mod plot;
+pub mod push;
+pub mod robot_preset;
+pub mod scene;
+pub mod sensor_map;
+pub mod sensor_noise;
 pub mod slip_experiment;
 pub mod stats;
+pub mod walk;
+pub mod walk_summary;
+pub mod walker;

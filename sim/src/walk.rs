@@ -1,0 +1,356 @@
+//! `slipwalk walk`: a 500 Hz walker in a MuJoCo scene (§4.1). Each control tick: `mj_forward`,
+//! read the scene's sensors by name ([`SensorMap`]), add `--noise`, threshold the contacts,
+//! call the walker, write its torques to the actuators by name ([`ActuatorMap`]) and hold them
+//! for the `round(0.002 / timestep)` physics steps of the tick, pushes applied per step. The
+//! true state ([`GroundTruth`]) is read for metrics and fall detection only.
+
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use mujoco_rs::prelude::*;
+use slipwalk::gait::TouchdownReport;
+use slipwalk::hqp::QpBackend;
+use slipwalk::model::Foot;
+use slipwalk::{Config, Controller, Diagnostics, Sensors, Status};
+
+use crate::actuator_map::ActuatorMap;
+use crate::fall::{FallDetector, FallReason};
+use crate::ground_truth::{GroundTruth, TrueState};
+use crate::name_binding::{self, BindError};
+use crate::push::{self, Push};
+use crate::robot_preset::Robot;
+use crate::scene::Scene;
+use crate::sensor_map::{self, SensorMap};
+use crate::sensor_noise::{NoiseSigmas, SensorNoise};
+use crate::walk_summary::{self, Summary};
+use crate::walker::Walker;
+
+/// The controller period (s), paper §1.
+pub const CONTROL_PERIOD: f64 = 0.002;
+/// Runs longer than this (simulated s) show a progress bar when asked for.
+const PROGRESS_MIN_DURATION: f64 = 3.0;
+
+/// A run's set-up.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkOptions {
+    pub scene: Scene,
+    /// The controller preset; `None`: from the model's mass ([`Robot::from_mass`]).
+    pub robot: Option<Robot>,
+    /// Desired speed (m/s).
+    pub speed: f64,
+    /// Simulated time (s).
+    pub duration: f64,
+    pub pushes: Vec<Push>,
+    /// Seed of the sensor noise; `None`: exact sensors.
+    pub noise: Option<u64>,
+    pub qp: QpBackend,
+    /// Show a progress bar on stderr for runs longer than a few seconds.
+    pub progress: bool,
+}
+
+impl WalkOptions {
+    /// The defaults of the CLI (0.3 m/s, 20 s, no pushes, no noise) on `scene`.
+    pub fn new(scene: Scene) -> Self {
+        Self {
+            scene,
+            robot: None,
+            speed: 0.3,
+            duration: 20.0,
+            pushes: Vec::new(),
+            noise: None,
+            qp: QpBackend::default(),
+            progress: false,
+        }
+    }
+}
+
+/// What a walker factory knows about the scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WalkSetup {
+    pub robot: Robot,
+    /// Total mass of the compiled model (kg).
+    pub mass: f64,
+    pub timestep: f64,
+    pub speed: f64,
+    pub qp: QpBackend,
+}
+
+/// Why a run could not be made.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WalkError {
+    Options(String),
+    Load {
+        path: String,
+        message: String,
+    },
+    Bind(BindError),
+    /// The physics timestep does not divide the control period.
+    Timestep(f64),
+    /// The model's mass matches no preset.
+    Robot(f64),
+    /// The walker could not be made (e.g. an invalid controller configuration).
+    Walker(String),
+}
+
+impl std::fmt::Display for WalkError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Options(m) => f.write_str(m),
+            Self::Load { path, message } => write!(f, "cannot load {path}: {message}"),
+            Self::Bind(e) => e.fmt(f),
+            Self::Timestep(dt) => write!(
+                f,
+                "the scene's timestep {dt} s does not divide the 2 ms control period"
+            ),
+            Self::Robot(m) => write!(
+                f,
+                "the model's mass {m:.3} kg matches no robot preset (paper {} kg, large {} kg): \
+                 pass --robot paper|large",
+                Robot::Paper.mass(),
+                Robot::Large.mass()
+            ),
+            Self::Walker(m) => write!(f, "controller: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for WalkError {}
+
+impl From<BindError> for WalkError {
+    fn from(e: BindError) -> Self {
+        Self::Bind(e)
+    }
+}
+
+/// One control tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TickRecord {
+    pub time: f64,
+    /// What the walker was given.
+    pub sensors: Sensors,
+    pub torque: [f64; 4],
+    pub status: Status,
+    pub diagnostics: Diagnostics,
+    pub truth: TrueState,
+    /// Wall time of the walker's step as the runner measures it (µs).
+    pub tick_us: f64,
+}
+
+/// One touchdown handled by the walker.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepRecord {
+    /// Touchdown number, from 1.
+    pub n: usize,
+    pub time: f64,
+    /// The new stance foot.
+    pub stance: Option<Foot>,
+    /// Time since the previous touchdown (s); NaN for the first.
+    pub period: f64,
+    /// True x of the new stance foot minus that of the other foot (m).
+    pub length: f64,
+    /// [ks1, ks2, b1, b2] chosen at this touchdown.
+    pub spring: [f64; 4],
+    pub touchdown: TouchdownReport,
+    /// True CoM at the touchdown tick.
+    pub com: [f64; 2],
+    pub com_vel: [f64; 2],
+}
+
+/// A finished run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WalkRun {
+    pub summary: Summary,
+    pub ticks: Vec<TickRecord>,
+    pub steps: Vec<StepRecord>,
+}
+
+/// Physics steps per control tick: `round(0.002 / dt)`, which must be exact.
+pub fn steps_per_tick(dt: f64) -> Result<usize, WalkError> {
+    let n = (CONTROL_PERIOD / dt).round();
+    if !(dt > 0.0) || n < 1.0 || (n * dt - CONTROL_PERIOD).abs() > 1e-9 {
+        return Err(WalkError::Timestep(dt));
+    }
+    Ok(n as usize)
+}
+
+fn validate(options: &WalkOptions) -> Result<(), WalkError> {
+    if !(options.duration > 0.0 && options.duration.is_finite()) {
+        return Err(WalkError::Options("--duration must be > 0".into()));
+    }
+    if !options.speed.is_finite() {
+        return Err(WalkError::Options("--speed must be finite".into()));
+    }
+    Ok(())
+}
+
+/// The controller for a scene: the preset of its robot at the desired speed and QP backend.
+pub fn controller_config(setup: &WalkSetup) -> Config {
+    let mut config = match setup.robot {
+        Robot::Paper => Config::paper(),
+        Robot::Large => Config::large(),
+    };
+    config.speed = setup.speed;
+    config.backend = setup.qp;
+    config
+}
+
+/// Run the walking controller (in process) in the scene.
+pub fn run(options: &WalkOptions) -> Result<WalkRun, WalkError> {
+    run_with(options, |setup| {
+        Controller::new(controller_config(setup)).map_err(|e| WalkError::Walker(e.to_string()))
+    })
+}
+
+/// Load the scene and run the walker `make` builds for it.
+pub fn run_with<W, F>(options: &WalkOptions, make: F) -> Result<WalkRun, WalkError>
+where
+    W: Walker,
+    F: FnOnce(&WalkSetup) -> Result<W, WalkError>,
+{
+    validate(options)?;
+    let model = MjModel::from_xml(&options.scene.path).map_err(|e| WalkError::Load {
+        path: options.scene.path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let mass = sensor_map::total_mass(&model);
+    let robot = match options.robot {
+        Some(r) => r,
+        None => Robot::from_mass(mass).ok_or(WalkError::Robot(mass))?,
+    };
+    let timestep = model.opt().timestep;
+    let substeps = steps_per_tick(timestep)?;
+    let sensors = SensorMap::new(&model)?;
+    let actuators = ActuatorMap::new(&model)?;
+    let truth = GroundTruth::new(&model)?;
+    let stand = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "stand")?;
+    let threshold = sensor_map::contact_threshold(&model);
+    let weight = threshold / sensor_map::CONTACT_THRESHOLD_WEIGHTS;
+    let setup = WalkSetup {
+        robot,
+        mass,
+        timestep,
+        speed: options.speed,
+        qp: options.qp,
+    };
+    let mut walker = make(&setup)?;
+    let sigmas = NoiseSigmas::for_weight(weight);
+    let mut noise = options.noise.map(|seed| SensorNoise::new(seed, sigmas));
+
+    let mut data = model.make_data();
+    data.reset_keyframe(stand)
+        .map_err(|e| WalkError::Options(e.to_string()))?;
+    data.forward();
+    let start = truth.read(&mut data);
+    let falls = FallDetector::new(&start);
+    let torso = truth.torso_body();
+
+    let n_ticks = (options.duration / CONTROL_PERIOD).round() as usize;
+    let bar = progress_bar(options, n_ticks);
+    let mut ticks = Vec::with_capacity(n_ticks);
+    let mut steps: Vec<StepRecord> = Vec::new();
+    let mut fall: Option<(FallReason, f64)> = None;
+    let wall = Instant::now();
+    for k in 0..n_ticks {
+        data.forward();
+        let mut m = sensors.read(&data);
+        if let Some(noise) = noise.as_mut() {
+            noise.apply(&mut m);
+        }
+        let input = m.sensors(threshold);
+        let state = truth.read(&mut data);
+        let t0 = Instant::now();
+        let out = walker.step(&input);
+        let tick_us = t0.elapsed().as_secs_f64() * 1e6;
+        actuators.write(&mut data, &out.torque);
+        let time = data.time();
+        if let Some(td) = out.diagnostics.touchdown {
+            steps.push(step_record(&steps, time, &out.diagnostics, td, &state));
+        }
+        ticks.push(TickRecord {
+            time,
+            sensors: input,
+            torque: out.torque,
+            status: out.status,
+            diagnostics: out.diagnostics,
+            truth: state,
+            tick_us,
+        });
+        let reason = falls
+            .check(&state)
+            .or_else(|| (out.status == Status::Fault).then_some(FallReason::ControllerFault));
+        if let Some(reason) = reason {
+            fall = Some((reason, time));
+            break;
+        }
+        for _ in 0..substeps {
+            let f = push::force(&options.pushes, data.time(), timestep);
+            data.xfrc_applied_mut()[torso][0] = f;
+            data.step();
+        }
+        if k % 50 == 0 {
+            bar.set_position(k as u64);
+        }
+    }
+    let wall_s = wall.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    data.forward();
+    let end = truth.read(&mut data);
+    let summary = walk_summary::summarize(&walk_summary::RunFacts {
+        options,
+        robot,
+        timestep,
+        substeps,
+        threshold,
+        sigmas: options.noise.map(|seed| (seed, sigmas)),
+        start: &start,
+        end: &end,
+        end_time: data.time(),
+        fall,
+        ticks: &ticks,
+        steps: &steps,
+        wall_s,
+    });
+    Ok(WalkRun {
+        summary,
+        ticks,
+        steps,
+    })
+}
+
+fn step_record(
+    previous: &[StepRecord],
+    time: f64,
+    d: &Diagnostics,
+    touchdown: TouchdownReport,
+    state: &TrueState,
+) -> StepRecord {
+    let length = d.stance.map_or(f64::NAN, |foot| {
+        let i = foot as usize;
+        state.feet[i][0] - state.feet[1 - i][0]
+    });
+    StepRecord {
+        n: previous.len() + 1,
+        time,
+        stance: d.stance,
+        period: previous.last().map_or(f64::NAN, |p| time - p.time),
+        length,
+        spring: d.spring,
+        touchdown,
+        com: state.com,
+        com_vel: state.com_vel,
+    }
+}
+
+fn progress_bar(options: &WalkOptions, n_ticks: usize) -> ProgressBar {
+    if !options.progress || options.duration <= PROGRESS_MIN_DURATION {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::with_draw_target(Some(n_ticks as u64), ProgressDrawTarget::stderr());
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg} [{bar:40}] {percent}% {elapsed_precise} eta {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar.set_message(options.scene.name.clone());
+    bar
+}

@@ -1,0 +1,144 @@
+//! `summary.json` of a walk: the figures of §4.1 (Figs. 7–9) from the run's records.
+//!
+//! - `distance_m`: true CoM x at the end minus at the start.
+//! - `mean_speed_mps`: true CoM x travel per time from touchdown [`STARTUP_STEPS`] (the start-up
+//!   of §4.1: "accelerated to 0.3 m/s in three steps") to the end; before it, the whole run.
+//! - `max_speed_error_mps`: max |true CoM v_x at a touchdown − desired| over the touchdowns
+//!   after the first [`STARTUP_STEPS`] (MuJoCo's true velocity, not the controller's estimate;
+//!   `null` without such touchdowns).
+//! - `max_spring_length_m`: max true |CoM − stance foot centre| while a stance foot is set;
+//!   `max_spring_length_estimate_m` the same from the controller's diagnostics.
+//! - `ks_mean_npm`, `b_mean_nspm`: means over touchdowns of the parameters chosen there.
+//! - `tick_us`: the walker's step as timed by the runner; `hqp_us`: the walker's own QP time
+//!   (ticks that report one);
+//!   `stiffness_us`: the touchdown optimizations' solve time; each {median, p99, max}.
+//! - `realtime_factor`: simulated time / wall time of the whole loop.
+
+use crate::fall::FallReason;
+use crate::ground_truth::TrueState;
+use crate::push::Push;
+use crate::robot_preset::Robot;
+use crate::sensor_noise::NoiseSigmas;
+use crate::stats::{self, Spread};
+use crate::walk::{StepRecord, TickRecord, WalkOptions};
+
+/// Touchdowns of the start-up (§4.1).
+pub const STARTUP_STEPS: usize = 3;
+
+/// The sensor noise of a run.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct NoiseSummary {
+    pub seed: u64,
+    pub sigmas: NoiseSigmas,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    pub scene: String,
+    pub scene_path: String,
+    pub robot: Robot,
+    pub fell: bool,
+    pub fall_reason: Option<FallReason>,
+    pub fall_time_s: Option<f64>,
+    pub distance_m: f64,
+    pub duration_s: f64,
+    pub steps: usize,
+    pub desired_speed_mps: f64,
+    pub mean_speed_mps: f64,
+    pub max_speed_error_mps: Option<f64>,
+    pub max_spring_length_m: Option<f64>,
+    pub max_spring_length_estimate_m: Option<f64>,
+    pub ks_mean_npm: Option<[f64; 2]>,
+    pub b_mean_nspm: Option<[f64; 2]>,
+    pub tick_us: Option<Spread>,
+    pub hqp_us: Option<Spread>,
+    pub stiffness_us: Option<Spread>,
+    pub realtime_factor: f64,
+    pub timestep_s: f64,
+    pub physics_steps_per_tick: usize,
+    pub contact_threshold_n: f64,
+    pub noise: Option<NoiseSummary>,
+    pub pushes: Vec<Push>,
+    pub qp: &'static str,
+}
+
+/// Everything [`summarize`] reads.
+pub struct RunFacts<'a> {
+    pub options: &'a WalkOptions,
+    pub robot: Robot,
+    pub timestep: f64,
+    pub substeps: usize,
+    pub threshold: f64,
+    pub sigmas: Option<(u64, NoiseSigmas)>,
+    pub start: &'a TrueState,
+    pub end: &'a TrueState,
+    pub end_time: f64,
+    pub fall: Option<(FallReason, f64)>,
+    pub ticks: &'a [TickRecord],
+    pub steps: &'a [StepRecord],
+    pub wall_s: f64,
+}
+
+fn max_of(values: impl Iterator<Item = f64>) -> Option<f64> {
+    values.fold(None, |m, v| Some(m.map_or(v, |m: f64| m.max(v))))
+}
+
+fn spring_length(t: &TickRecord) -> Option<f64> {
+    let foot = t.truth.feet[t.diagnostics.stance? as usize];
+    Some((t.truth.com[0] - foot[0]).hypot(t.truth.com[1] - foot[1]))
+}
+
+pub fn summarize(f: &RunFacts) -> Summary {
+    let desired = f.options.speed;
+    let distance = f.end.com[0] - f.start.com[0];
+    let mean_speed = match f.steps.get(STARTUP_STEPS - 1) {
+        Some(s) if f.end_time > s.time => (f.end.com[0] - s.com[0]) / (f.end_time - s.time),
+        _ => distance / f.end_time.max(f64::MIN_POSITIVE),
+    };
+    let later = f.steps.iter().skip(STARTUP_STEPS);
+    let n = f.steps.len() as f64;
+    let mean = |i: usize| f.steps.iter().map(|s| s.spring[i]).sum::<f64>() / n;
+    let any_steps = !f.steps.is_empty();
+    let tick_us: Vec<f64> = f.ticks.iter().map(|t| t.tick_us).collect();
+    let hqp_us: Vec<f64> = f
+        .ticks
+        .iter()
+        .map(|t| t.diagnostics.hqp_us)
+        .filter(|&us| us > 0.0)
+        .collect();
+    let solve_us: Vec<f64> = f.steps.iter().map(|s| s.touchdown.solve_us).collect();
+    Summary {
+        scene: f.options.scene.name.clone(),
+        scene_path: f.options.scene.path.display().to_string(),
+        robot: f.robot,
+        fell: f.fall.is_some(),
+        fall_reason: f.fall.map(|(r, _)| r),
+        fall_time_s: f.fall.map(|(_, t)| t),
+        distance_m: distance,
+        duration_s: f.end_time,
+        steps: f.steps.len(),
+        desired_speed_mps: desired,
+        mean_speed_mps: mean_speed,
+        max_speed_error_mps: max_of(later.map(|s| (s.com_vel[0] - desired).abs())),
+        max_spring_length_m: max_of(f.ticks.iter().filter_map(spring_length)),
+        max_spring_length_estimate_m: max_of(
+            f.ticks
+                .iter()
+                .filter(|t| t.diagnostics.stance.is_some())
+                .map(|t| t.diagnostics.spring_length),
+        ),
+        ks_mean_npm: any_steps.then(|| [mean(0), mean(1)]),
+        b_mean_nspm: any_steps.then(|| [mean(2), mean(3)]),
+        tick_us: stats::spread(&tick_us),
+        hqp_us: stats::spread(&hqp_us),
+        stiffness_us: stats::spread(&solve_us),
+        realtime_factor: f.end_time / f.wall_s.max(f64::MIN_POSITIVE),
+        timestep_s: f.timestep,
+        physics_steps_per_tick: f.substeps,
+        contact_threshold_n: f.threshold,
+        noise: f.sigmas.map(|(seed, sigmas)| NoiseSummary { seed, sigmas }),
+        pushes: f.options.pushes.clone(),
+        qp: f.options.qp.name(),
+    }
+}
