@@ -14,5 +14,8 @@ pub mod sensor_noise;
 pub mod slip_experiment;
 pub mod stats;
 pub mod walk;
+pub mod walk_log;
+pub mod walk_plots;
+pub mod walk_report;
 pub mod walk_summary;
 pub mod walker;

@@ -5,9 +5,13 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use plotters::style::RGBColor;
+use slipwalk::hqp::QpBackend;
 use slipwalk_sim::plot::{Panel, Series, panels_png};
+use slipwalk_sim::push::Push;
+use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
-use slipwalk_sim::{csv, stats};
+use slipwalk_sim::walk::{self, WalkOptions};
+use slipwalk_sim::{csv, scene, stats, walk_report};
 
 #[derive(Parser)]
 #[command(
@@ -30,11 +34,77 @@ enum Command {
         #[arg(long, default_value = "out/slip")]
         out: PathBuf,
     },
+    /// Walk a MuJoCo scene with the controller at 500 Hz (§4.1; Figs. 7–9).
+    ///
+    /// Writes DIR/summary.json, log.csv (per tick), steps.csv (per touchdown), fig7.png
+    /// (stiffness, damping, spring length, CoM velocity), fig8.png (step period) and fig9.png
+    /// (step length). The controller reads only the scene's sensors; metrics use MuJoCo's
+    /// true state.
+    Walk {
+        /// A scene name in models/scenes (flat, course, push, large/course, ...) or a path
+        /// to an MJCF file that includes the robot and adds terrain.
+        #[arg(long)]
+        scene: String,
+        /// Controller preset; default: detected from the model's total mass (4.874 kg →
+        /// paper, 65 kg → large, each ±25 %).
+        #[arg(long)]
+        robot: Option<Robot>,
+        /// Desired walking speed (m/s).
+        #[arg(long, default_value_t = 0.3)]
+        speed: f64,
+        /// Simulated time (s).
+        #[arg(long, default_value_t = 20.0)]
+        duration: f64,
+        /// A horizontal push on the torso: start time (s), impulse (N·s, sign = direction,
+        /// + forward) and duration (s, default 0.1). Repeatable.
+        #[arg(long, value_name = "T,IMPULSE_NS[,DURATION_S]")]
+        push: Vec<Push>,
+        /// Gaussian sensor noise with this seed (§4.1). σ: joint velocity 0.05 rad/s, IMU
+        /// pitch 0.005 rad, pitch rate 0.02 rad/s, acceleration 0.1 m/s², foot touch force
+        /// 1 % of the robot's weight (before the 5 %-of-weight contact threshold).
+        #[arg(long, value_name = "SEED")]
+        noise: Option<u64>,
+        /// Whole-body QP backend: active-set | clarabel.
+        #[arg(long, default_value = "active-set")]
+        qp: QpBackend,
+        /// Diagnostics: also log MuJoCo's true state (CoM, pitch, hip, feet) in log.csv.
+        #[arg(long)]
+        ground_truth: bool,
+        /// Output directory (default out/<scene name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Slip { steps, out } => slip(steps, &out),
+        Command::Walk {
+            scene,
+            robot,
+            speed,
+            duration,
+            push,
+            noise,
+            qp,
+            ground_truth,
+            out,
+        } => scene::resolve(&scene)
+            .map_err(|e| e.to_string())
+            .and_then(|scene| {
+                let out = out.unwrap_or_else(|| Path::new("out").join(&scene.name));
+                let options = WalkOptions {
+                    robot,
+                    speed,
+                    duration,
+                    pushes: push,
+                    noise,
+                    qp,
+                    progress: true,
+                    ..WalkOptions::new(scene)
+                };
+                walk_cli(&options, ground_truth, &out)
+            }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -47,6 +117,17 @@ fn main() -> ExitCode {
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+fn walk_cli(options: &WalkOptions, ground_truth: bool, out: &Path) -> Result<(), String> {
+    let run = walk::run(options).map_err(|e| e.to_string())?;
+    walk_report::write_outputs(out, &run, ground_truth)?;
+    println!("{}", walk_report::summary_json(&run)?);
+    println!(
+        "wrote {}/{{summary.json, log.csv, steps.csv, fig7.png, fig8.png, fig9.png}}",
+        out.display()
+    );
+    Ok(())
 }
 
 fn slip(steps: usize, out: &Path) -> Result<(), String> {

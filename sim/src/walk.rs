@@ -134,6 +134,9 @@ pub struct TickRecord {
     pub truth: TrueState,
     /// Wall time of the walker's step as the runner measures it (µs).
     pub tick_us: f64,
+    /// Push force on the torso (world x, N), read back from `xfrc_applied` and averaged over
+    /// the tick's physics steps.
+    pub push_force: f64,
 }
 
 /// One touchdown handled by the walker.
@@ -167,14 +170,14 @@ pub struct WalkRun {
 /// Physics steps per control tick: `round(0.002 / dt)`, which must be exact.
 pub fn steps_per_tick(dt: f64) -> Result<usize, WalkError> {
     let n = (CONTROL_PERIOD / dt).round();
-    if !(dt > 0.0) || n < 1.0 || (n * dt - CONTROL_PERIOD).abs() > 1e-9 {
+    if !dt.is_finite() || dt <= 0.0 || n < 1.0 || (n * dt - CONTROL_PERIOD).abs() > 1e-9 {
         return Err(WalkError::Timestep(dt));
     }
     Ok(n as usize)
 }
 
 fn validate(options: &WalkOptions) -> Result<(), WalkError> {
-    if !(options.duration > 0.0 && options.duration.is_finite()) {
+    if !options.duration.is_finite() || options.duration <= 0.0 {
         return Err(WalkError::Options("--duration must be > 0".into()));
     }
     if !options.speed.is_finite() {
@@ -266,6 +269,18 @@ where
         if let Some(td) = out.diagnostics.touchdown {
             steps.push(step_record(&steps, time, &out.diagnostics, td, &state));
         }
+        let reason = falls
+            .check(&state)
+            .or_else(|| (out.status == Status::Fault).then_some(FallReason::ControllerFault));
+        let mut push_force = 0.0;
+        if reason.is_none() {
+            for _ in 0..substeps {
+                data.xfrc_applied_mut()[torso][0] =
+                    push::force(&options.pushes, data.time(), timestep);
+                push_force += data.xfrc_applied()[torso][0] / substeps as f64;
+                data.step();
+            }
+        }
         ticks.push(TickRecord {
             time,
             sensors: input,
@@ -274,18 +289,11 @@ where
             diagnostics: out.diagnostics,
             truth: state,
             tick_us,
+            push_force,
         });
-        let reason = falls
-            .check(&state)
-            .or_else(|| (out.status == Status::Fault).then_some(FallReason::ControllerFault));
         if let Some(reason) = reason {
             fall = Some((reason, time));
             break;
-        }
-        for _ in 0..substeps {
-            let f = push::force(&options.pushes, data.time(), timestep);
-            data.xfrc_applied_mut()[torso][0] = f;
-            data.step();
         }
         if k % 50 == 0 {
             bar.set_position(k as u64);

@@ -1,0 +1,372 @@
+//! The MuJoCo side of `slipwalk walk`: scene resolution, the sensor mapping against MuJoCo's
+//! true state, the control loop's timing, pushes, noise and the output files. The walkers
+//! here are test fixtures (zero torque, or joint PD holding the stand keyframe), not walking.
+
+use std::path::PathBuf;
+
+use mujoco_rs::prelude::*;
+use slipwalk::{Actuation, Sensors, Status};
+use slipwalk_sim::push::Push;
+use slipwalk_sim::scene::{self, Scene};
+use slipwalk_sim::sensor_map::{self, JOINTS, SensorMap};
+use slipwalk_sim::walk::{self, WalkError, WalkOptions, WalkRun};
+use slipwalk_sim::walk_report;
+use slipwalk_sim::walker::Walker;
+
+fn models() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models")
+}
+
+/// A fresh directory under the system temp dir.
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("slipwalk-walk-io-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A scene file `scene.xml` in a temp dir: `body` inside `<mujoco>` (absolute includes).
+fn temp_scene(name: &str, body: &str) -> Scene {
+    let path = temp_dir(name).join("scene.xml");
+    std::fs::write(&path, format!("<mujoco model=\"{name}\">{body}</mujoco>")).unwrap();
+    scene::resolve(path.to_str().unwrap()).unwrap()
+}
+
+fn robot_include() -> String {
+    format!(
+        "<include file=\"{}\"/>",
+        models().join("biped.xml").display()
+    )
+}
+
+/// Zero torque.
+#[derive(Default)]
+struct Limp;
+
+impl Walker for Limp {
+    fn step(&mut self, _: &Sensors) -> Actuation {
+        Actuation::default()
+    }
+    fn reset(&mut self) {}
+}
+
+/// Joint-space PD to the stand keyframe (a fixture for I/O tests; it does not balance).
+struct HoldStand;
+
+const STAND: [f64; 4] = [-0.291327, 0.491861, -0.291327, 0.491861];
+
+impl Walker for HoldStand {
+    fn step(&mut self, s: &Sensors) -> Actuation {
+        let mut a = Actuation::default();
+        for (i, t) in a.torque.iter_mut().enumerate() {
+            *t = 60.0 * (STAND[i] - s.joint_pos[i]) - 2.0 * s.joint_vel[i];
+        }
+        a.status = Status::Standing;
+        a
+    }
+    fn reset(&mut self) {}
+}
+
+/// A run of [`Limp`] and the sensors it was given (the tick records hold them).
+fn run_limp(options: &WalkOptions) -> (Result<WalkRun, WalkError>, Vec<Sensors>) {
+    let run = walk::run_with(options, |_| Ok(Limp));
+    let seen = run
+        .as_ref()
+        .map(|r| r.ticks.iter().map(|t| t.sensors).collect())
+        .unwrap_or_default();
+    (run, seen)
+}
+
+#[test]
+fn scenes_by_name_and_path() {
+    let flat = scene::resolve("flat").unwrap();
+    assert_eq!(flat.name, "flat");
+    assert!(
+        flat.path.ends_with("models/scenes/flat.xml"),
+        "{:?}",
+        flat.path
+    );
+    let large = scene::resolve("large/course").unwrap();
+    assert!(large.path.ends_with("scenes/large/course.xml"));
+    let path = models().join("scenes/push.xml");
+    let by_path = scene::resolve(path.to_str().unwrap()).unwrap();
+    assert_eq!((by_path.name.as_str(), by_path.path), ("push", path));
+    let err = scene::resolve("moon").unwrap_err();
+    for name in ["flat", "course", "push", "large/course", "large/flat"] {
+        assert!(
+            err.available.iter().any(|a| a == name),
+            "{name} in {:?}",
+            err.available
+        );
+    }
+    let message = err.to_string();
+    assert!(
+        message.contains("moon") && message.contains("large/course"),
+        "{message}"
+    );
+    assert!(scene::resolve("../biped").is_err());
+}
+
+/// SplitMix64 in [lo, hi).
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+#[test]
+fn sensors_match_mujoco_state() {
+    for file in ["scenes/flat.xml", "scenes/large/flat.xml"] {
+        let model = MjModel::from_xml(models().join(file)).unwrap();
+        let map = SensorMap::new(&model).unwrap();
+        let mut data = model.make_data();
+        let mut rng = Rng(11);
+        for k in 0..25 {
+            data.reset_keyframe(0).unwrap();
+            if k > 0 {
+                // Lifted clear of the floor: no contacts.
+                data.qpos_mut()[1] += 1.0;
+                for i in 2..7 {
+                    data.qpos_mut()[i] = rng.uniform(-3.0, 3.0);
+                }
+                for i in 0..7 {
+                    data.qvel_mut()[i] = rng.uniform(-3.0, 3.0);
+                }
+            }
+            data.forward();
+            let m = map.read(&data);
+            let (qpos, qvel) = (data.qpos().to_vec(), data.qvel().to_vec());
+            for i in 0..4 {
+                assert_eq!(m.joint_pos[i], qpos[3 + i], "{file} {k} {}", JOINTS[i]);
+                assert_eq!(m.joint_vel[i], qvel[3 + i], "{file} {k} {}", JOINTS[i]);
+            }
+            assert!(
+                (m.pitch - qpos[2]).abs() < 1e-9,
+                "{file} {k}: {} vs {}",
+                m.pitch,
+                qpos[2]
+            );
+            assert!((m.pitch_rate - qvel[2]).abs() < 1e-9, "{file} {k}");
+            assert_eq!(m.time, data.time());
+            if k > 0 {
+                assert_eq!(m.touch, [0.0, 0.0], "{file} {k}: lifted, no touch");
+            }
+        }
+    }
+}
+
+/// Held still in the air against gravity (qfrc_applied = qfrc_bias, q̇ = 0), the accelerometer
+/// reads the specific force −g in the torso frame: [−g sin θ, g cos θ] at pitch θ.
+#[test]
+fn accelerometer_reads_gravity_when_static() {
+    let model = MjModel::from_xml(models().join("scenes/flat.xml")).unwrap();
+    let map = SensorMap::new(&model).unwrap();
+    let mut data = model.make_data();
+    let mut rng = Rng(5);
+    for _ in 0..10 {
+        data.reset_keyframe(0).unwrap();
+        data.qpos_mut()[1] += 1.0;
+        for i in 2..7 {
+            data.qpos_mut()[i] = rng.uniform(-1.5, 1.5);
+        }
+        data.forward();
+        let bias = data.qfrc_bias().to_vec();
+        data.qfrc_applied_mut().copy_from_slice(&bias);
+        data.forward();
+        assert!(
+            data.qacc().iter().all(|a| a.abs() < 1e-9),
+            "{:?}",
+            data.qacc()
+        );
+        let m = map.read(&data);
+        let theta = data.qpos()[2];
+        assert!((m.accel[0] + 9.81 * theta.sin()).abs() < 1e-9, "{m:?}");
+        assert!((m.accel[1] - 9.81 * theta.cos()).abs() < 1e-9, "{m:?}");
+    }
+}
+
+#[test]
+fn loop_ticks_at_500_hz_and_contacts_switch() {
+    let mut options = WalkOptions::new(scene::resolve("flat").unwrap());
+    options.duration = 0.4;
+    let run = walk::run_with(&options, |_| Ok(HoldStand)).unwrap();
+    assert_eq!(run.ticks.len(), 200);
+    for (k, t) in run.ticks.iter().enumerate() {
+        assert!((t.sensors.time - 0.002 * k as f64).abs() < 1e-9, "tick {k}");
+    }
+    assert_eq!(run.summary.physics_steps_per_tick, 4);
+    assert!(!run.summary.fell, "{:?}", run.summary.fall_reason);
+    // Standing on the floor: both feet in contact after the first ticks.
+    assert!(
+        run.ticks[10..]
+            .iter()
+            .all(|t| t.sensors.contact == [true, true])
+    );
+    // In the air: none.
+    let air = temp_scene("air", &robot_include());
+    let (run, seen) = run_limp(&WalkOptions {
+        duration: 0.1,
+        ..WalkOptions::new(air)
+    });
+    run.unwrap();
+    assert!(seen.iter().all(|s| s.contact == [false, false]));
+}
+
+/// The force written to `xfrc_applied` integrates to the impulse over exactly the window, on
+/// a push that starts and ends between physics steps. In the air, where nothing else pushes
+/// horizontally, MuJoCo's CoM x momentum follows it: within 1e-3 of the impulse (the limp
+/// legs swing under the push and Euler steps with a changing mass matrix conserve momentum
+/// only to O(dt²) per step, 1e-4 of the impulse here; a window off by one 0.5 ms physics step
+/// would be off by 1 %).
+#[test]
+fn push_applies_its_impulse_in_its_window() {
+    let air = temp_scene("push", &robot_include());
+    let push: Push = "0.10025,-1.5,0.05".parse().unwrap();
+    let options = WalkOptions {
+        duration: 0.3,
+        pushes: vec![push],
+        ..WalkOptions::new(air)
+    };
+    let run = walk::run_with(&options, |_| Ok(Limp)).unwrap();
+    let impulse: f64 = run
+        .ticks
+        .iter()
+        .map(|t| t.push_force * walk::CONTROL_PERIOD)
+        .sum();
+    assert!((impulse - push.impulse).abs() < 1e-12, "{impulse}");
+    for t in &run.ticks {
+        let inside =
+            t.time + walk::CONTROL_PERIOD > push.time && t.time < push.time + push.duration;
+        assert_eq!(t.push_force != 0.0, inside, "t {}", t.time);
+    }
+    let model = MjModel::from_xml(&options.scene.path).unwrap();
+    let mass = sensor_map::total_mass(&model);
+    for t in &run.ticks {
+        let expected = push.impulse * ((t.time - push.time) / push.duration).clamp(0.0, 1.0);
+        let momentum = mass * t.truth.com_vel[0];
+        if t.time <= push.time {
+            assert!(momentum.abs() < 1e-15, "t {}: {momentum}", t.time);
+        }
+        let tolerance = 1e-3 * push.impulse.abs();
+        assert!(
+            (momentum - expected).abs() < tolerance,
+            "t {}: {momentum} vs {expected}",
+            t.time
+        );
+    }
+}
+
+#[test]
+fn noise_is_deterministic_per_seed() {
+    let noisy = |seed| {
+        let options = WalkOptions {
+            duration: 0.2,
+            noise: seed,
+            ..WalkOptions::new(scene::resolve("flat").unwrap())
+        };
+        run_limp(&options).1
+    };
+    let (a, b, c, exact) = (noisy(Some(3)), noisy(Some(3)), noisy(Some(4)), noisy(None));
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+    assert_ne!(a, exact);
+    // Joint angles are exact; velocities are not.
+    assert!(
+        a.iter()
+            .zip(&exact)
+            .all(|(n, e)| n.joint_pos == e.joint_pos)
+    );
+    assert!(
+        a.iter()
+            .zip(&exact)
+            .any(|(n, e)| n.joint_vel != e.joint_vel)
+    );
+}
+
+#[test]
+fn bad_scenes_are_errors() {
+    let fast = temp_scene(
+        "timestep",
+        &format!("{}<option timestep=\"0.0003\"/>", robot_include()),
+    );
+    let (run, _) = run_limp(&WalkOptions::new(fast));
+    assert!(matches!(run, Err(WalkError::Timestep(_))), "{run:?}");
+
+    let robot = std::fs::read_to_string(models().join("biped.xml")).unwrap();
+    let stripped = robot.replace("<touch name=\"foot_l_touch\" site=\"foot_l\"/>", "");
+    assert_ne!(robot, stripped);
+    let dir = temp_dir("missing");
+    std::fs::write(dir.join("robot.xml"), stripped).unwrap();
+    let path = dir.join("scene.xml");
+    std::fs::write(&path, "<mujoco><include file=\"robot.xml\"/></mujoco>").unwrap();
+    let (run, _) = run_limp(&WalkOptions::new(
+        scene::resolve(path.to_str().unwrap()).unwrap(),
+    ));
+    let message = run.unwrap_err().to_string();
+    assert!(message.contains("foot_l_touch"), "{message}");
+
+    let (run, _) = run_limp(&WalkOptions {
+        duration: -1.0,
+        ..WalkOptions::new(scene::resolve("flat").unwrap())
+    });
+    assert!(matches!(run, Err(WalkError::Options(_))));
+}
+
+#[test]
+fn outputs_of_a_short_run() {
+    let options = WalkOptions {
+        duration: 0.3,
+        noise: Some(1),
+        pushes: vec!["0.1,0.5".parse().unwrap()],
+        ..WalkOptions::new(scene::resolve("flat").unwrap())
+    };
+    let run = walk::run_with(&options, |_| Ok(HoldStand)).unwrap();
+    let dir = temp_dir("outputs");
+    walk_report::write_outputs(&dir, &run, true).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for key in [
+        "scene",
+        "fell",
+        "distance_m",
+        "duration_s",
+        "steps",
+        "desired_speed_mps",
+        "mean_speed_mps",
+        "max_speed_error_mps",
+        "max_spring_length_m",
+        "ks_mean_npm",
+        "b_mean_nspm",
+        "tick_us",
+        "hqp_us",
+        "stiffness_us",
+        "realtime_factor",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["scene"], "flat");
+    assert_eq!(summary["robot"], "paper");
+    assert_eq!(summary["steps"], 0);
+    assert!((summary["duration_s"].as_f64().unwrap() - 0.3).abs() < 1e-9);
+    assert!(summary["tick_us"]["p99"].as_f64().unwrap() > 0.0);
+    assert!(summary["realtime_factor"].as_f64().unwrap() > 0.0);
+    assert_eq!(summary["noise"]["seed"], 1);
+    let log = std::fs::read_to_string(dir.join("log.csv")).unwrap();
+    assert_eq!(log.lines().count(), 1 + run.ticks.len());
+    assert!(log.lines().next().unwrap().contains("true_com_x"));
+    let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
+    assert_eq!(steps.lines().count(), 1);
+    for png in ["fig7.png", "fig8.png", "fig9.png"] {
+        assert!(
+            std::fs::metadata(dir.join(png)).unwrap().len() > 1000,
+            "{png}"
+        );
+    }
+}
