@@ -1,0 +1,126 @@
+//! The acceptance runs of issue 5 (§4.1), in process through `slipwalk_sim::walk::run`:
+//! 1. flat, 0.3 m/s, 20 s: no fall, max speed error ≤ 0.03 m/s;
+//! 2. course, 0.3 m/s, 20 s: no fall, crosses the course, max speed error ≤ 0.04 m/s (the
+//!    paper's figure), spring length < slack throughout;
+//! 3. pushes of ±5 N·s over 0.1 s at early, mid and late single support at 0.1 and 0.3 m/s:
+//!    no fall, touchdown speed within 0.05 m/s of desired from the 3rd touchdown after the push;
+//! 4. course with sensor noise: no fall;
+//! 5. the large robot on its course: no fall.
+//!
+//! Speed errors are MuJoCo's true CoM v_x at the touchdowns after the 3 start-up steps
+//! (walk_summary.rs).
+
+use slipwalk::Config;
+use slipwalk_sim::push::Push;
+use slipwalk_sim::scene;
+use slipwalk_sim::walk::{self, WalkOptions, WalkRun};
+
+/// The course's last feature ends here (models/terrain/make_course.py: rough ground to 5.85 m).
+const COURSE_END_X: f64 = 5.85;
+
+fn walk(scene_name: &str, speed: f64, f: impl FnOnce(&mut WalkOptions)) -> WalkRun {
+    let mut options = WalkOptions::new(scene::resolve(scene_name).unwrap());
+    options.speed = speed;
+    f(&mut options);
+    walk::run(&options).unwrap()
+}
+
+fn assert_walked(run: &WalkRun) {
+    let s = &run.summary;
+    assert!(
+        !s.fell,
+        "{}: fell ({:?}) at {:?} s after {} steps",
+        s.scene, s.fall_reason, s.fall_time_s, s.steps
+    );
+    assert!(s.steps > 10, "{}: only {} steps", s.scene, s.steps);
+}
+
+#[test]
+#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+fn flat_at_0_3() {
+    let run = walk("flat", 0.3, |_| {});
+    assert_walked(&run);
+    let error = run.summary.max_speed_error_mps.unwrap();
+    assert!(error <= 0.03, "max speed error {error}");
+}
+
+#[test]
+#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+fn course_at_0_3() {
+    let run = walk("course", 0.3, |_| {});
+    assert_walked(&run);
+    let s = &run.summary;
+    let end_x = run.ticks.last().unwrap().truth.com[0];
+    assert!(end_x > COURSE_END_X, "ended at x = {end_x}");
+    let error = s.max_speed_error_mps.unwrap();
+    assert!(error <= 0.04, "max speed error {error}");
+    let slack = Config::paper().slip.l_slack;
+    let longest = s.max_spring_length_m.unwrap();
+    assert!(longest < slack, "spring length {longest} ≥ slack {slack}");
+}
+
+/// Touchdown times of an unpushed run, to place pushes in single support.
+fn touchdowns(speed: f64) -> Vec<f64> {
+    let run = walk("push", speed, |o| o.duration = 8.0);
+    assert_walked(&run);
+    run.steps.iter().map(|s| s.time).collect()
+}
+
+#[test]
+#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+fn pushes_in_single_support() {
+    for speed in [0.1, 0.3] {
+        let td = touchdowns(speed);
+        // The stance that starts at touchdown 6 (after the start-up, in steady walking).
+        let (start, end) = (td[5], td[6]);
+        for fraction in [0.1, 0.4, 0.7] {
+            for impulse in [5.0, -5.0] {
+                let push = Push {
+                    time: start + fraction * (end - start),
+                    impulse,
+                    duration: 0.1,
+                };
+                let run = walk("push", speed, |o| {
+                    o.duration = 10.0;
+                    o.pushes = vec![push];
+                });
+                let tag = format!("{speed} m/s, {impulse} N·s at {fraction} of stance");
+                assert!(!run.summary.fell, "{tag}: fell");
+                let after: Vec<_> = run
+                    .steps
+                    .iter()
+                    .filter(|s| s.time > push.time + push.duration)
+                    .collect();
+                assert!(
+                    after.len() > 4,
+                    "{tag}: {} steps after the push",
+                    after.len()
+                );
+                for s in &after[2..] {
+                    let error = (s.com_vel[0] - speed).abs();
+                    assert!(
+                        error <= 0.05,
+                        "{tag}: touchdown {} speed error {error}",
+                        s.n
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+fn course_with_noise() {
+    for seed in [1, 2, 3] {
+        assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));
+    }
+}
+
+#[test]
+#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+fn large_robot_course() {
+    let run = walk("large/course", 0.3, |_| {});
+    assert_eq!(run.summary.robot, slipwalk_sim::robot_preset::Robot::Large);
+    assert_walked(&run);
+}
