@@ -225,7 +225,7 @@ where
     let sensors = SensorMap::new(&model)?;
     let actuators = ActuatorMap::new(&model)?;
     let truth = GroundTruth::new(&model)?;
-    let stand = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "stand")?;
+    let start_pose = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "walk_start")?;
     let threshold = sensor_map::contact_threshold(&model);
     let weight = threshold / sensor_map::CONTACT_THRESHOLD_WEIGHTS;
     let setup = WalkSetup {
@@ -240,7 +240,7 @@ where
     let mut noise = options.noise.map(|seed| SensorNoise::new(seed, sigmas));
 
     let mut data = model.make_data();
-    data.reset_keyframe(stand)
+    data.reset_keyframe(start_pose)
         .map_err(|e| WalkError::Options(e.to_string()))?;
     data.forward();
     let start = truth.read(&mut data);
