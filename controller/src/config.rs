@@ -71,6 +71,11 @@ impl Config {
         // start. We start from the static equilibrium k = m g / (l_slack − h) instead.
         let k = slip.mass * slip.gravity / (slip.l_slack - slip.com_height);
         slip.initial_u = nalgebra::Vector4::new(k, k, 20.0, 20.0);
+        // The whole body tracks the SLIP's CoM height, so springs far from that equilibrium
+        // (Eq. 7 otherwise reaches for 100 and 2 500 N/m in one step) bounce the robot: we
+        // bound ks to [k/2, 2k] and b to [0, 100] N·s/m.
+        slip.bounds.lower = nalgebra::Vector4::new(0.5 * k, 0.5 * k, 0.0, 0.0);
+        slip.bounds.upper = nalgebra::Vector4::new(2.0 * k, 2.0 * k, 100.0, 100.0);
         Self {
             robot,
             slip,

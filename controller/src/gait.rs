@@ -8,25 +8,27 @@
 //!   [`GaitParams::launch_accel`] until [`GaitParams::launch_speed`]; this is the first
 //!   "touchdown": the right foot becomes the stance foot and the left leg starts its swing.
 //! - **Step**: single support on the stance foot; the CoM follows the SLIP reference of the
-//!   current spring `u` ([`ComReference`]); the swing foot's horizontal offset from the CoM
-//!   moves (minimum-jerk over T_sw) to Eq. 5's ζ_x computed every tick from the *estimated*
-//!   velocity (§4.1), and its distance to the CoM follows the sixth-order swing-leg length. The
-//!   step ends when the swing foot's contact switch closes after
+//!   current spring `u` ([`ComReference`]); the swing foot follows [`SwingFoot`] to Eq. 5's
+//!   ζ_x, computed every tick from the *estimated* velocity (§4.1), landing at the step
+//!   duration the return map predicts for `u`. The step ends when the swing foot's contact
+//!   switch closes after
 //!   [`GaitParams::min_swing_fraction`] of T_sw for [`GaitParams::contact_debounce`] ticks: early
 //!   (stepping up) at once, late (stepping down) after the foot has kept descending at
 //!   [`GaitParams::late_descent_speed`] while the CoM goes on under the current spring (§2.4).
 //! - At each touchdown: `X^n = [v_x, v_y, h]` from the estimate relative to the new stance foot,
-//!   `X_d^{n+1}` from the desired speed (ramped over [`GaitParams::startup_steps`] steps) and
+//!   `X_d^{n+1}` from the desired speed (ramped by [`GaitParams::speed_ramp`] per step) and
 //!   height, and Eq. 7 warm-started from the last `u`.
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
 use crate::params::SlipParams;
 use crate::slip::foot_placement::FootPlacement;
+use crate::slip::return_map;
 use crate::slip::{
     ComReference, ComSample, LegMotion, SpringParams, StanceState, StepContext, StiffnessOptimizer,
     StiffnessSettings, TouchdownState, desired_touchdown,
 };
+use crate::swing_foot::SwingFoot;
 use crate::wbc::{PointReference, WbcCommand};
 use nalgebra::Vector2;
 use std::time::Instant;
@@ -39,13 +41,12 @@ pub struct GaitParams {
     /// CoM acceleration of the start-up push, m/s².
     pub launch_accel: f64,
     /// CoM speed of the start-up push, m/s: the push accelerates to it, holds it, and hands
-    /// over to the first SLIP step when the CoM is within [`GaitParams::launch_lead`] of the
-    /// front (right) foot.
+    /// over to the first SLIP step when the front (right) foot is where Eq. 5 would have put
+    /// it, K_vx·v ahead of the CoM, so the first stance starts like a steady one.
     pub launch_speed: f64,
-    /// Distance of the CoM behind the front foot at which the push ends, m.
-    pub launch_lead: f64,
-    /// Steps over which the desired speed ramps up (§4.1: "in three steps").
-    pub startup_steps: u32,
+    /// Change of the commanded speed per step, m/s: from the start-up push's speed to the
+    /// desired one (§4.1: "accelerated to 0.3 m/s in three steps").
+    pub speed_ramp: f64,
     /// Largest change of the desired touchdown speed from the measured one in one step, m/s:
     /// the spring alone moves v_x by ~1 cm/s per step (see the `slip` experiment), Eq. 5's
     /// foot placement does the rest, so a target beyond this is unreachable for Eq. 7.
@@ -54,8 +55,11 @@ pub struct GaitParams {
     pub min_swing_fraction: f64,
     /// Ticks the contact switch must stay closed to count (debounce of touchdown chatter).
     pub contact_debounce: u32,
-    /// Speed at which a late swing foot keeps descending after T_sw, m/s.
+    /// Speed at which a late swing foot keeps descending after its landing time, m/s.
     pub late_descent_speed: f64,
+    /// Height of the swing foot's apex above the higher of its start and the stance foot, m:
+    /// the clearance the swing leg's maximum contraction l_ret leaves below the CoM.
+    pub swing_clearance: f64,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -69,12 +73,12 @@ impl Default for GaitParams {
             stand_time: 0.5,
             launch_accel: 1.0,
             launch_speed: 0.2,
-            launch_lead: 0.005,
-            startup_steps: 3,
+            speed_ramp: 0.05,
             max_speed_change: 0.05,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
             late_descent_speed: 0.3,
+            swing_clearance: 0.07,
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -113,10 +117,10 @@ struct Step {
     reference: ComReference,
     sample: ComSample,
     law: FootPlacement,
-    /// Swing foot's horizontal offset from the CoM at lift-off.
-    swing_dx0: f64,
-    /// Swing foot target when T_sw ran out (start of the late descent).
-    late_from: Option<(f64, Vector2<f64>)>,
+    swing: SwingFoot,
+    /// Where the swing foot's target stood when its landing time ran out: a late foot goes
+    /// straight down from there instead of chasing the CoM.
+    landing_x: Option<f64>,
     contact_ticks: u32,
 }
 
@@ -134,17 +138,13 @@ pub struct Gait {
     step: Option<Step>,
     steps: u32,
     u: SpringParams,
+    /// The commanded speed of the next touchdown, ramped toward `speed`, m/s.
+    commanded: f64,
     /// Eq. 5's ∫V_x dt − ∫V_x^d dt since the walk started.
     position_error: f64,
+    /// The last predicted step duration, s (the swing's landing time when Eq. 7 fails).
+    duration: f64,
     touchdown: Option<TouchdownReport>,
-}
-
-fn min_jerk(s: f64) -> (f64, f64) {
-    let s = s.clamp(0.0, 1.0);
-    (
-        s * s * s * (10.0 - 15.0 * s + 6.0 * s * s),
-        30.0 * s * s * (1.0 - s) * (1.0 - s),
-    )
 }
 
 impl Gait {
@@ -162,7 +162,9 @@ impl Gait {
             step: None,
             steps: 0,
             u: slip.initial_u,
+            commanded: params.launch_speed.min(speed),
             position_error: 0.0,
+            duration: 0.8 * slip.t_swing,
             touchdown: None,
         }
     }
@@ -199,12 +201,6 @@ impl Gait {
     /// The report of the touchdown handled on the last tick, if one was.
     pub fn touchdown(&self) -> Option<&TouchdownReport> {
         self.touchdown.as_ref()
-    }
-
-    /// Desired speed of step `n` (0-based): ramped over the start-up steps (§4.1).
-    fn desired_speed(&self, n: u32) -> f64 {
-        let ramp = f64::from(n + 1) / f64::from(self.params.startup_steps.max(1));
-        self.speed * ramp.min(1.0)
     }
 
     /// True when the state says the robot has fallen.
@@ -257,7 +253,7 @@ impl Gait {
                 self.launch_velocity += accel * dt;
                 self.hold.x += self.launch_velocity * dt;
                 let behind = terms.foot(Foot::Right).position.x - terms.com.position.x;
-                if behind <= self.params.launch_lead {
+                if behind <= self.slip.foot.k_v * terms.com.velocity.x {
                     self.begin_step(Foot::Right, terms);
                     return Some(self.step_command(terms));
                 }
@@ -311,7 +307,9 @@ impl Gait {
             position_error: self.position_error,
         };
         // Eq. 5 places the foot for the commanded speed; Eq. 7 aims at what one step can reach.
-        let target = self.desired_speed(self.steps + 1);
+        let ramp = self.params.speed_ramp;
+        self.commanded += (self.speed - self.commanded).clamp(-ramp, ramp);
+        let target = self.commanded;
         let change = self.params.max_speed_change;
         let reachable = v.x + (target - v.x).clamp(-change, change);
         let desired = desired_touchdown(reachable, self.slip.com_height);
@@ -319,6 +317,15 @@ impl Gait {
         let result = self.optimizer.optimize(&x, &context, &desired, &self.u);
         let solve_us = started.elapsed().as_secs_f64() * 1e6;
         self.u = result.u_or(&self.u);
+        // The swing lands when the return map says the step under `u` ends, so the robot's
+        // step and the map's agree (Eq. 6's virtual touchdown).
+        let predicted = match result.converged() {
+            Some(best) => Ok(best.prediction),
+            None => return_map(&self.slip, &x, &context, &self.u, &desired).map(|(p, _)| p),
+        };
+        if let Ok(prediction) = predicted {
+            self.duration = prediction.duration;
+        }
         self.touchdown = Some(TouchdownReport {
             state: [x[0], x[1], x[2]],
             desired: [desired[0], desired[1], desired[2]],
@@ -344,16 +351,20 @@ impl Gait {
             sample: reference.sample(),
             reference,
             law,
-            swing_dx0: old.x - com.x,
-            late_from: None,
+            swing: SwingFoot::new(
+                old,
+                foot.y,
+                self.params.swing_clearance,
+                self.duration,
+                self.params.late_descent_speed,
+            ),
+            landing_x: None,
             contact_ticks: 0,
         });
     }
 
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
-        let t_sw = self.slip.t_swing;
-        let late_speed = self.params.late_descent_speed;
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
         let com = PointReference {
@@ -367,26 +378,22 @@ impl Gait {
         let zeta = step
             .law
             .zeta(&StanceState::new(rel.x, rel.y, v.x, v.y), s.time);
-        let (blend, blend_rate) = min_jerk(s.time / t_sw);
-        let dx = step.swing_dx0 + (zeta - step.swing_dx0) * blend;
-        let dx_rate = (zeta - step.swing_dx0) * blend_rate / t_sw;
-        let leg = s.swing_leg;
-        let depth = (leg.length * leg.length - dx * dx).max(1e-6).sqrt();
-        let depth_rate = (leg.length * leg.rate - dx * dx_rate) / depth;
-        let mut target = PointReference {
-            position: terms.com.position + Vector2::new(dx, -depth),
-            velocity: v + Vector2::new(dx_rate, -depth_rate),
-            acceleration: Vector2::zeros(),
-        };
-        if s.time >= t_sw {
-            let (t0, p0) = *step.late_from.get_or_insert((s.time, target.position));
-            target.position.y = p0.y - late_speed * (s.time - t0);
-            target.velocity.y = -late_speed;
+        let mut landing = (terms.com.position.x + zeta, v.x);
+        if s.time >= step.swing.duration() {
+            landing = (*step.landing_x.get_or_insert(landing.0), 0.0);
         }
+        let w = step.swing.at(s.time, landing.0, landing.1);
         WbcCommand {
             stance: stance_mask(step.stance),
             com,
-            swing: Some((step.stance.other(), target)),
+            swing: Some((
+                step.stance.other(),
+                PointReference {
+                    position: w.position,
+                    velocity: w.velocity,
+                    acceleration: w.acceleration,
+                },
+            )),
             posture: [0.0; 3],
         }
     }

@@ -9,7 +9,7 @@
 //!   active-set solver and clarabel as the reference;
 //! - [`wbc`]: the whole-body controller (§3.3–3.4, Table 1, Eqs. 13–16);
 //! - [`estimator`]: the floating-base state from IMU, encoders and contacts;
-//! - [`gait`]: the walking state machine (§2.2–2.4, §4.1);
+//! - [`gait`]: the walking state machine (§2.2–2.4, §4.1), with [`swing_foot`]'s trajectory;
 //! - [`Controller`]: `Sensors` in, `Actuation` out, once per 2 ms tick.
 
 pub mod config;
@@ -21,6 +21,7 @@ pub mod io;
 pub mod model;
 pub mod params;
 pub mod slip;
+pub mod swing_foot;
 pub mod wbc;
 
 pub use config::{Config, ConfigError};
