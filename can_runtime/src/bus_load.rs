@@ -1,0 +1,58 @@
+//! Bus load of one cycle: bits of every frame of the mapping at worst-case bit stuffing
+//! (classical base frame, n data bytes: 8n + 47 + ⌊(34 + 8n − 1)/4⌋ bits, incl. 3 bits
+//! intermission; 135 bits for 8 bytes).
+
+use crate::config::RobotConfig;
+
+/// Worst-case bits on the wire of a base-format data frame with `n` bytes.
+pub fn frame_bits(n: u32) -> u32 {
+    8 * n + 47 + (34 + 8 * n - 1) / 4
+}
+
+/// Frames and bits of one cycle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Load {
+    pub frames: u32,
+    pub bits: u32,
+    /// Fraction of the cycle's bit time.
+    pub fraction: f64,
+}
+
+/// The cyclic traffic of `config`: SYNC, 4 RPDO1 (4 B), 4 TPDO1 (8 B), the IMU and switch
+/// frames, plus the heartbeats averaged per cycle.
+pub fn cycle_load(config: &RobotConfig) -> Load {
+    let b = &config.bus;
+    let cyclic = [
+        (1, frame_bits(0)),
+        (4, frame_bits(4)),
+        (4, frame_bits(8)),
+        (1, frame_bits(config.imu.len() as u32)),
+        (1, frame_bits(config.switches.len() as u32)),
+    ];
+    let frames: u32 = cyclic.iter().map(|(n, _)| n).sum();
+    let bits: u32 = cyclic.iter().map(|(n, b)| n * b).sum();
+    let heartbeat = 4.0 * f64::from(frame_bits(1)) * f64::from(b.period_us)
+        / (1000.0 * f64::from(b.heartbeat_ms));
+    let cycle_bits = f64::from(b.bitrate) * f64::from(b.period_us) * 1e-6;
+    Load {
+        frames,
+        bits,
+        fraction: (f64::from(bits) + heartbeat) / cycle_bits,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_bits_match_the_known_sizes_and_the_example_mapping_is_under_60_percent() {
+        assert_eq!(frame_bits(8), 135);
+        assert_eq!(frame_bits(0), 55);
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/robot.toml"));
+        let load = cycle_load(&RobotConfig::parse(&text.unwrap()).unwrap());
+        assert_eq!(load.frames, 11);
+        assert_eq!(load.bits, 55 + 4 * 95 + 4 * 135 + 135 + 65);
+        assert!(load.fraction <= 0.60, "{load:?}");
+    }
+}

@@ -1,0 +1,383 @@
+//! The robot's CAN set-up (`robot.toml`, see can_runtime/robot.toml): bus timing, the four
+//! drives (node ids, gearing, encoder, direction, zero offset, rated torque), the IMU and
+//! foot-switch frames, and the controller preset.
+
+use serde::Deserialize;
+use std::fmt;
+use std::path::Path;
+
+/// Joint names in [`slipwalk::Sensors`] order.
+pub const JOINTS: [&str; 4] = ["hip_r", "knee_r", "hip_l", "knee_l"];
+
+/// The drives' torque mode (0x6060).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TorqueMode {
+    /// Cyclic synchronous torque, 0x6060 = 10.
+    Cst,
+    /// Profile torque, 0x6060 = 4, for drives without CST.
+    ProfileTorque,
+}
+
+impl TorqueMode {
+    /// The 0x6060 value.
+    pub fn code(self) -> i8 {
+        match self {
+            Self::Cst => crate::cia402::object::MODE_CST,
+            Self::ProfileTorque => crate::cia402::object::MODE_PROFILE_TORQUE,
+        }
+    }
+}
+
+/// Bus and loop timing.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BusConfig {
+    /// Bit rate, bit/s (for the bus-load figure).
+    pub bitrate: u32,
+    /// Control period = SYNC period, µs.
+    pub period_us: u32,
+    /// Wait after SYNC before reading the TPDOs and sensor frames, µs.
+    pub read_after_sync_us: u32,
+    /// A cycle that starts later than this after its deadline is a missed deadline, µs.
+    pub max_late_us: u32,
+    /// Expedited SDO response timeout, ms.
+    pub sdo_timeout_ms: u32,
+    /// Heartbeat period each drive is configured to produce (0x1017), ms.
+    pub heartbeat_ms: u16,
+    /// Heartbeat consumer timeout per node, ms.
+    pub heartbeat_timeout_ms: u32,
+    /// Time for boot-up messages and for reaching operation enabled, ms.
+    pub startup_timeout_ms: u32,
+    /// RPDO transmission type: 1 = applied at the next SYNC, 255 = applied on receipt.
+    pub rpdo_transmission: u8,
+    pub mode: TorqueMode,
+}
+
+impl Default for BusConfig {
+    fn default() -> Self {
+        Self {
+            bitrate: 1_000_000,
+            period_us: 2000,
+            read_after_sync_us: 500,
+            max_late_us: 500,
+            sdo_timeout_ms: 50,
+            heartbeat_ms: 20,
+            heartbeat_timeout_ms: 60,
+            startup_timeout_ms: 500,
+            rpdo_transmission: 255,
+            mode: TorqueMode::Cst,
+        }
+    }
+}
+
+/// One joint drive.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveConfig {
+    /// One of [`JOINTS`].
+    pub joint: String,
+    /// CANopen node id, 1–127.
+    pub node: u8,
+    /// Motor turns per joint turn.
+    #[serde(default = "default_gear")]
+    pub gear: f64,
+    /// Encoder counts per motor turn (the unit of 0x6064 and, per second, of 0x606C).
+    pub counts_per_rev: u32,
+    /// +1 or −1: the sign from motor counts/torque to the joint's positive direction.
+    #[serde(default = "default_direction")]
+    pub direction: i8,
+    /// Encoder counts at joint angle 0.
+    #[serde(default)]
+    pub zero_offset: i32,
+    /// Motor rated torque (0x6076), N·m; checked against the drive's value at start-up.
+    /// When absent, the drive's 0x6076 is used.
+    pub rated_torque: Option<f64>,
+}
+
+fn default_gear() -> f64 {
+    5.0
+}
+
+fn default_direction() -> i8 {
+    1
+}
+
+/// A signed 16-bit field of a sensor frame.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Field {
+    /// Byte offset of the field in the frame.
+    pub offset: u8,
+    /// Physical units per LSB.
+    pub scale: f64,
+}
+
+/// The IMU frame: four signed 16-bit fields.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImuConfig {
+    /// 11-bit CAN id.
+    pub id: u16,
+    #[serde(default)]
+    pub big_endian: bool,
+    /// Body pitch (rad).
+    pub pitch: Field,
+    /// Pitch rate (rad/s).
+    pub pitch_rate: Field,
+    /// Specific force along body x (m/s²).
+    pub accel_x: Field,
+    /// Specific force along body z (m/s²).
+    pub accel_z: Field,
+}
+
+/// A foot switch: a bit of a byte of the switch frame.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bit {
+    pub byte: u8,
+    pub mask: u8,
+}
+
+/// The foot-switch frame.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SwitchConfig {
+    pub id: u16,
+    pub right: Bit,
+    pub left: Bit,
+}
+
+/// Which controller preset and speed.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerConfig {
+    /// "paper" (Table 2) or "large" (§4.1).
+    pub robot: String,
+    /// Desired speed, m/s.
+    pub speed: f64,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        Self {
+            robot: "paper".into(),
+            speed: 0.3,
+        }
+    }
+}
+
+/// The whole `robot.toml`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotConfig {
+    #[serde(default)]
+    pub bus: BusConfig,
+    /// The four drives, any order (each names its joint).
+    pub drive: Vec<DriveConfig>,
+    pub imu: ImuConfig,
+    pub switches: SwitchConfig,
+    #[serde(default)]
+    pub controller: ControllerConfig,
+}
+
+/// A configuration a user must fix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError(pub String);
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "robot config: {}", self.0)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+fn check(ok: bool, message: impl FnOnce() -> String) -> Result<(), ConfigError> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ConfigError(message()))
+    }
+}
+
+fn check_field(name: &str, f: &Field) -> Result<(), ConfigError> {
+    check(f.offset <= 6, || {
+        format!("imu.{name}.offset {} > 6", f.offset)
+    })?;
+    check(f.scale.is_finite() && f.scale != 0.0, || {
+        format!("imu.{name}.scale must be finite and non-zero")
+    })
+}
+
+impl RobotConfig {
+    /// Parse and validate TOML text.
+    pub fn parse(text: &str) -> Result<Self, ConfigError> {
+        let config: Self = toml::from_str(text).map_err(|e| ConfigError(e.to_string()))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Read, parse and validate a file.
+    pub fn load(path: &Path) -> Result<Self, ConfigError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| ConfigError(format!("cannot read {}: {e}", path.display())))?;
+        Self::parse(&text)
+    }
+
+    /// The drives in [`JOINTS`] order (validated: exactly one per joint).
+    pub fn drives(&self) -> [&DriveConfig; 4] {
+        JOINTS.map(|j| {
+            self.drive
+                .iter()
+                .find(|d| d.joint == j)
+                .unwrap_or(&self.drive[0])
+        })
+    }
+
+    /// The controller configuration of the preset at the configured speed.
+    pub fn controller(&self) -> Result<slipwalk::Config, ConfigError> {
+        let mut c = match self.controller.robot.as_str() {
+            "paper" => slipwalk::Config::paper(),
+            "large" => slipwalk::Config::large(),
+            other => {
+                return Err(ConfigError(format!(
+                    "controller.robot {other:?}: expected \"paper\" or \"large\""
+                )));
+            }
+        };
+        c.speed = self.controller.speed;
+        Ok(c)
+    }
+
+    /// Check every value a run depends on.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let b = &self.bus;
+        check(b.period_us >= 500, || "bus.period_us must be >= 500".into())?;
+        check(b.read_after_sync_us < b.period_us, || {
+            "bus.read_after_sync_us must be < bus.period_us".into()
+        })?;
+        check(b.max_late_us > 0 && b.max_late_us < b.period_us, || {
+            "bus.max_late_us must be in (0, period_us)".into()
+        })?;
+        check(b.bitrate > 0, || "bus.bitrate must be > 0".into())?;
+        check(b.sdo_timeout_ms > 0, || {
+            "bus.sdo_timeout_ms must be > 0".into()
+        })?;
+        check(
+            b.heartbeat_ms > 0 && b.heartbeat_timeout_ms > u32::from(b.heartbeat_ms),
+            || "bus.heartbeat_timeout_ms must exceed bus.heartbeat_ms > 0".into(),
+        )?;
+        check(matches!(b.rpdo_transmission, 1..=240 | 254 | 255), || {
+            format!(
+                "bus.rpdo_transmission {} must be 1-240 (synchronous) or 254/255",
+                b.rpdo_transmission
+            )
+        })?;
+        check(self.drive.len() == 4, || {
+            format!("expected 4 [[drive]] tables, got {}", self.drive.len())
+        })?;
+        for j in JOINTS {
+            let n = self.drive.iter().filter(|d| d.joint == j).count();
+            check(n == 1, || format!("joint {j:?} has {n} drives, expected 1"))?;
+        }
+        for d in &self.drive {
+            let who = &d.joint;
+            check(JOINTS.contains(&d.joint.as_str()), || {
+                format!("drive joint {who:?} is not one of {JOINTS:?}")
+            })?;
+            check((1..=127).contains(&d.node), || {
+                format!("drive {who}: node {} not in 1..=127", d.node)
+            })?;
+            check(d.gear.is_finite() && d.gear > 0.0, || {
+                format!("drive {who}: gear must be > 0")
+            })?;
+            check(d.counts_per_rev > 0, || {
+                format!("drive {who}: counts_per_rev must be > 0")
+            })?;
+            check(d.direction == 1 || d.direction == -1, || {
+                format!("drive {who}: direction must be 1 or -1")
+            })?;
+            if let Some(t) = d.rated_torque {
+                check(t.is_finite() && t > 0.0, || {
+                    format!("drive {who}: rated_torque must be > 0")
+                })?;
+            }
+        }
+        for (i, a) in self.drive.iter().enumerate() {
+            for c in &self.drive[i + 1..] {
+                check(a.node != c.node, || format!("node {} used twice", a.node))?;
+            }
+        }
+        check_field("pitch", &self.imu.pitch)?;
+        check_field("pitch_rate", &self.imu.pitch_rate)?;
+        check_field("accel_x", &self.imu.accel_x)?;
+        check_field("accel_z", &self.imu.accel_z)?;
+        let s = &self.switches;
+        check(s.right.byte < 8 && s.left.byte < 8, || {
+            "switches.*.byte must be < 8".into()
+        })?;
+        check(s.right.mask != 0 && s.left.mask != 0, || {
+            "switches.*.mask must be non-zero".into()
+        })?;
+        let mut ids = vec![self.imu.id, s.id];
+        for d in &self.drive {
+            for base in [
+                crate::cob::EMCY,
+                crate::cob::TPDO1,
+                crate::cob::RPDO1,
+                crate::cob::SDO_TX,
+                crate::cob::SDO_RX,
+                crate::cob::HEARTBEAT,
+            ] {
+                ids.push(base + u16::from(d.node));
+            }
+        }
+        check(self.imu.id <= 0x7FF && s.id <= 0x7FF, || {
+            "imu.id and switches.id must be 11-bit".into()
+        })?;
+        check(self.imu.id != s.id, || "imu.id equals switches.id".into())?;
+        for id in [self.imu.id, s.id] {
+            check(ids.iter().filter(|&&x| x == id).count() == 1, || {
+                format!("CAN id 0x{id:03X} collides with a drive's COB-ID")
+            })?;
+            check(id != crate::cob::SYNC && id != crate::cob::NMT, || {
+                format!("CAN id 0x{id:03X} is reserved (NMT/SYNC)")
+            })?;
+        }
+        self.controller()?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn example() -> String {
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/robot.toml")).unwrap()
+    }
+
+    #[test]
+    fn the_example_robot_toml_is_valid() {
+        let c = RobotConfig::parse(&example()).unwrap();
+        assert_eq!(c.drives().map(|d| d.joint.as_str()), JOINTS);
+        assert_eq!(c.bus.mode, TorqueMode::Cst);
+    }
+
+    #[test]
+    fn bad_values_are_reported_by_name() {
+        let text = example().replacen("node = 2", "node = 1", 1);
+        let e = RobotConfig::parse(&text).unwrap_err();
+        assert!(e.0.contains("node 1 used twice"), "{e}");
+        let text = example().replacen("direction = -1", "direction = 2", 1);
+        assert!(
+            RobotConfig::parse(&text)
+                .unwrap_err()
+                .0
+                .contains("direction")
+        );
+        let e = RobotConfig::parse(&(example() + "\n[typo]\n")).unwrap_err();
+        assert!(e.0.contains("typo"), "{e}");
+    }
+}

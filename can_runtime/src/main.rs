@@ -1,0 +1,146 @@
+//! `slipwalk-can`: run the controller on the robot over CAN, replay a log, print the bus load.
+
+use clap::{Parser, Subcommand};
+use slipwalk_can::bus::SocketBus;
+use slipwalk_can::candump::CandumpLog;
+use slipwalk_can::clock::{self, MonotonicClock};
+use slipwalk_can::cycle_log::CycleLog;
+use slipwalk_can::{Master, RobotConfig, Runtime, bus_load, replay};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Parser)]
+#[command(
+    name = "slipwalk-can",
+    about = "slipwalk on the planar robot over CANopen"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Start the drives and walk until SIGINT, a fault or --duration.
+    Run {
+        #[arg(long, default_value = "can0")]
+        iface: String,
+        #[arg(long)]
+        config: PathBuf,
+        /// candump-format log of every frame.
+        #[arg(long)]
+        log: Option<PathBuf>,
+        /// Per-cycle CSV.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Seconds to run (default: until SIGINT).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// SCHED_FIFO priority.
+        #[arg(long, default_value_t = 80)]
+        priority: i32,
+    },
+    /// Re-run the controller over a candump log and compare its torques with the log's.
+    Replay {
+        file: PathBuf,
+        #[arg(long)]
+        config: PathBuf,
+    },
+    /// Bits per cycle of the configured mapping with worst-case stuffing.
+    BusLoad {
+        #[arg(long)]
+        config: PathBuf,
+    },
+}
+
+static STOP: AtomicBool = AtomicBool::new(false);
+
+extern "C" fn on_sigint(_: libc::c_int) {
+    STOP.store(true, Ordering::Relaxed);
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.command {
+        Command::Run {
+            iface,
+            config,
+            log,
+            csv,
+            duration,
+            priority,
+        } => {
+            let config = RobotConfig::load(&config).map_err(|e| e.to_string())?;
+            let controller =
+                slipwalk::Controller::new(config.controller().map_err(|e| e.to_string())?)
+                    .map_err(|e| e.to_string())?;
+            let bus = SocketBus::open(&iface).map_err(|e| format!("{iface}: {e}"))?;
+            let log = log
+                .map(|p| {
+                    CandumpLog::create(&p, &iface).map_err(|e| format!("{}: {e}", p.display()))
+                })
+                .transpose()?;
+            let csv = csv
+                .map(|p| CycleLog::create(&p).map_err(|e| format!("{}: {e}", p.display())))
+                .transpose()?;
+            // SAFETY: installs an async-signal-safe handler (one atomic store).
+            unsafe { libc::signal(libc::SIGINT, on_sigint as *const () as libc::sighandler_t) };
+            let rt = clock::realtime(priority);
+            if let Err(e) = &rt.fifo {
+                eprintln!("slipwalk-can: WARNING: no SCHED_FIFO ({e}); deadlines may be missed");
+            }
+            if let Err(e) = &rt.mlock {
+                eprintln!(
+                    "slipwalk-can: WARNING: mlockall failed ({e}); page faults may stall the loop"
+                );
+            }
+            let period = f64::from(config.bus.period_us) * 1e-6;
+            let cycles = duration.map_or(u64::MAX, |d| (d / period).round() as u64);
+            let mut master = Master::new(config, bus, MonotonicClock, log);
+            master
+                .start_up()
+                .map_err(|e| format!("start-up failed (drives disabled): {e}"))?;
+            let mut runtime = Runtime::new(master, controller, csv);
+            let report = runtime.run(cycles, &STOP);
+            eprintln!(
+                "slipwalk-can: {} after {} cycles; lateness {:?}; work {:?}",
+                report.reason, report.cycles, report.stats.lateness, report.stats.work
+            );
+            if report.reason.is_fault() && report.reason != slipwalk_can::StopReason::Interrupted {
+                return Err(report.reason.to_string());
+            }
+            Ok(())
+        }
+        Command::Replay { file, config } => {
+            let config = RobotConfig::load(&config).map_err(|e| e.to_string())?;
+            let r = replay::replay(&config, &file)?;
+            println!(
+                "replayed {} cycles: {} differ, max |Δ| = {} ‰ of rated torque",
+                r.cycles, r.differing, r.max_permille_diff
+            );
+            Ok(())
+        }
+        Command::BusLoad { config } => {
+            let config = RobotConfig::load(&config).map_err(|e| e.to_string())?;
+            let l = bus_load::cycle_load(&config);
+            println!(
+                "{} frames, {} bits per cycle (worst-case stuffing) + heartbeats: {:.1} % of {} bit/s",
+                l.frames,
+                l.bits,
+                100.0 * l.fraction,
+                config.bus.bitrate
+            );
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("slipwalk-can: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! The 500 Hz loop. Each cycle k with deadline d_k = t_0 + k·T:
+//! sleep to d_k (absolute) → SYNC → sleep to d_k + `read_after_sync_us` → read the TPDOs,
+//! IMU and switch frames → checks (deadline, freshness, heartbeats, EMCY, bus-off, stop
+//! flag) → `Controller::step` → RPDOs (controlword 0x000F, target torque) → CSV row.
+//!
+//! Safe state (README "Safe state"): on any fault in cycle k, that cycle sends zero torque
+//! with controlword QUICK STOP (0x0002) and a SYNC, cycle k+1 sends DISABLE VOLTAGE (0x0000)
+//! and a SYNC, then NMT pre-operational; the reason is logged. No allocation in the cycle.
+
+use crate::bus::Bus;
+use crate::cia402::controlword;
+use crate::clock::Clock;
+use crate::cob;
+use crate::cycle_log::CycleLog;
+use crate::master::Master;
+use crate::nmt::NmtCommand;
+use crate::stop::StopReason;
+use crate::timing::CycleStats;
+use slipwalk::{Controller, Sensors, Status};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// One cycle's data, for the CSV and for tests.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CycleRecord {
+    pub cycle: u64,
+    pub late_ns: u64,
+    pub work_ns: u64,
+    pub sensors: Sensors,
+    pub torque: [f64; 4],
+    pub permille: [i16; 4],
+    pub status: Status,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    pub reason: StopReason,
+    pub cycles: u64,
+    pub stats: CycleStats,
+    /// The cycle in which the safe state began (`None` for a finished run).
+    pub fault_cycle: Option<u64>,
+}
+
+/// The loop around a controller.
+pub struct Runtime<B: Bus, C: Clock> {
+    pub master: Master<B, C>,
+    controller: Controller,
+    csv: Option<CycleLog>,
+    pub last: CycleRecord,
+}
+
+impl<B: Bus, C: Clock> Runtime<B, C> {
+    pub fn new(master: Master<B, C>, controller: Controller, csv: Option<CycleLog>) -> Self {
+        Self {
+            master,
+            controller,
+            csv,
+            last: CycleRecord::default(),
+        }
+    }
+
+    fn sensors(&self, time: f64) -> Sensors {
+        let m = &self.master;
+        let mut s = Sensors {
+            time,
+            imu_pitch: m.imu.pitch,
+            imu_pitch_rate: m.imu.pitch_rate,
+            imu_accel: m.imu.accel,
+            contact: m.contact,
+            ..Sensors::default()
+        };
+        for (i, d) in m.drives.iter().enumerate() {
+            s.joint_pos[i] = d.scaling.angle(d.feedback.position);
+            s.joint_vel[i] = d.scaling.rate(d.feedback.velocity);
+        }
+        s
+    }
+
+    fn freshness(&self, cycle: u64) -> Option<StopReason> {
+        let m = &self.master;
+        if let Some(d) = m.drives.iter().find(|d| !d.fresh) {
+            return Some(StopReason::StalePdo {
+                cycle,
+                node: d.node,
+            });
+        }
+        if !m.imu_fresh {
+            return Some(StopReason::StaleImu { cycle });
+        }
+        (!m.switches_fresh).then_some(StopReason::StaleSwitches { cycle })
+    }
+
+    /// Run up to `max_cycles` cycles (or until `stop` is set or a fault), then the safe state.
+    pub fn run(&mut self, max_cycles: u64, stop: &AtomicBool) -> RunReport {
+        let b = self.master.config.bus.clone();
+        let period = u64::from(b.period_us) * 1000;
+        let read_after = u64::from(b.read_after_sync_us) * 1000;
+        let max_late = u64::from(b.max_late_us) * 1000;
+        let mut stats = CycleStats::default();
+        let t0 = self.master.clock.now_ns() + period;
+        let mut reason = StopReason::Finished;
+        let mut cycle = 0;
+        while cycle < max_cycles {
+            let deadline = t0 + cycle * period;
+            self.master.clock.sleep_until(deadline);
+            let woke = self.master.clock.now_ns();
+            let late = woke.saturating_sub(deadline);
+            stats.lateness.record(late);
+            if late > max_late {
+                reason = StopReason::MissedDeadline {
+                    cycle,
+                    late_us: late as f64 / 1000.0,
+                };
+                break;
+            }
+            self.master.sync();
+            self.master.clock.sleep_until(woke + read_after);
+            self.master.drain();
+            let now = self.master.clock.now_ns();
+            self.master.check_heartbeats(now);
+            let fault = self
+                .master
+                .fault
+                .or_else(|| self.freshness(cycle))
+                .or_else(|| {
+                    stop.load(Ordering::Relaxed)
+                        .then_some(StopReason::Interrupted)
+                });
+            if let Some(r) = fault {
+                reason = r;
+                break;
+            }
+            let time = (deadline - t0) as f64 * 1e-9;
+            let sensors = self.sensors(time);
+            let out = self.controller.step(&sensors);
+            if out.status == Status::Fault {
+                reason = StopReason::ControllerFault {
+                    time,
+                    status: out.status,
+                };
+                break;
+            }
+            let mut permille = [0; 4];
+            for i in 0..4 {
+                permille[i] = self.master.drives[i].scaling.permille(out.torque[i]);
+            }
+            self.master
+                .send_commands(controlword::ENABLE_OPERATION, &permille);
+            let done = self.master.clock.now_ns();
+            let work = done.saturating_sub(woke);
+            stats.work.record(work);
+            self.last = CycleRecord {
+                cycle,
+                late_ns: late,
+                work_ns: work,
+                sensors,
+                torque: out.torque,
+                permille,
+                status: out.status,
+            };
+            if let Some(csv) = self.csv.as_mut() {
+                let _ = csv.row(&self.last);
+            }
+            if done > deadline + period {
+                reason = StopReason::MissedDeadline {
+                    cycle,
+                    late_us: (done - deadline - period) as f64 / 1000.0,
+                };
+                cycle += 1;
+                break;
+            }
+            cycle += 1;
+        }
+        let fault_cycle = reason.is_fault().then_some(cycle);
+        self.safe_state(t0 + cycle * period, period);
+        if reason.is_fault() {
+            eprintln!("slipwalk-can: safe state: {reason}");
+        }
+        if let Some(csv) = self.csv.as_mut() {
+            let _ = csv.flush();
+        }
+        RunReport {
+            reason,
+            cycles: cycle,
+            stats,
+            fault_cycle,
+        }
+    }
+
+    /// Zero torque + quick stop now, disable voltage one cycle later, then NMT
+    /// pre-operational.
+    fn safe_state(&mut self, deadline: u64, period: u64) {
+        let m = &mut self.master;
+        m.send_commands(controlword::QUICK_STOP, &[0; 4]);
+        m.sync();
+        m.clock.sleep_until(deadline + period);
+        m.send_commands(controlword::DISABLE_VOLTAGE, &[0; 4]);
+        m.sync();
+        m.send(cob::NMT, &NmtCommand::PreOperational.payload(0));
+        m.drain();
+        m.flush_log();
+    }
+}
