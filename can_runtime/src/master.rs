@@ -410,7 +410,10 @@ impl<B: Bus, C: Clock> Master<B, C> {
         }
         let now = self.clock.now_ns();
         for d in &mut self.drives {
+            // The consumer starts now; the state is known from the next heartbeat (NMT
+            // start came after the last one).
             d.last_heartbeat_ns = d.last_heartbeat_ns.max(now);
+            d.state = None;
         }
         match self.fault {
             Some(reason) => Err(StartupError::Stopped(reason)),
@@ -448,6 +451,10 @@ impl<B: Bus, C: Clock> Master<B, C> {
         self.send_commands(controlword::DISABLE_VOLTAGE, &[0; 4]);
         self.sync();
         self.send(cob::NMT, &NmtCommand::PreOperational.payload(0));
+        let now = self.clock.now_ns();
+        self.clock
+            .sleep_until(now + u64::from(self.config.bus.read_after_sync_us) * 1000);
+        self.drain();
         self.flush_log();
     }
 

@@ -131,7 +131,8 @@ pub fn replay(config: &RobotConfig, log: &Path) -> Result<ReplayReport, String> 
             if let Some(i) = nodes.iter().position(|&n| n == node) {
                 match function {
                     cob::TPDO1 => c.feedback[i] = Feedback::decode(data),
-                    cob::RPDO1 => c.recorded[i] = Command::decode(data),
+                    // The cycle's first RPDO; a safe-state command may follow it.
+                    cob::RPDO1 if c.recorded[i].is_none() => c.recorded[i] = Command::decode(data),
                     _ => {}
                 }
             }

@@ -197,6 +197,10 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         m.send_commands(controlword::DISABLE_VOLTAGE, &[0; 4]);
         m.sync();
         m.send(cob::NMT, &NmtCommand::PreOperational.payload(0));
+        // Give the drives a read window to act and answer (EMCY), and log what they send.
+        let now = m.clock.now_ns();
+        m.clock
+            .sleep_until(now + u64::from(m.config.bus.read_after_sync_us) * 1000);
         m.drain();
         m.flush_log();
     }
