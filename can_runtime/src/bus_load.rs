@@ -26,8 +26,8 @@ pub fn cycle_load(config: &RobotConfig) -> Load {
         (1, frame_bits(0)),
         (4, frame_bits(4)),
         (4, frame_bits(8)),
-        (1, frame_bits(config.imu.len() as u32)),
-        (1, frame_bits(config.switches.len() as u32)),
+        (1, frame_bits(config.imu.frame_len() as u32)),
+        (1, frame_bits(config.switches.frame_len() as u32)),
     ];
     let frames: u32 = cyclic.iter().map(|(n, _)| n).sum();
     let bits: u32 = cyclic.iter().map(|(n, b)| n * b).sum();

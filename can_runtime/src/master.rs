@@ -423,12 +423,12 @@ impl<B: Bus, C: Clock> Master<B, C> {
 
     /// Send RPDO1 to every drive with `controlword` and the targets.
     pub fn send_commands(&mut self, controlword: u16, permille: &[i16; 4]) {
-        for i in 0..4 {
+        let ids = self.drives.map(|d| cob::RPDO1 + u16::from(d.node));
+        for (id, &torque_permille) in ids.into_iter().zip(permille) {
             let c = Command {
                 controlword,
-                torque_permille: permille[i],
+                torque_permille,
             };
-            let id = cob::RPDO1 + u16::from(self.drives[i].node);
             self.send(id, &c.encode());
         }
     }

@@ -80,17 +80,17 @@ pub fn replay(config: &RobotConfig, log: &Path) -> Result<ReplayReport, String> 
             contact,
             ..Sensors::default()
         };
-        for i in 0..4 {
-            let f = c.feedback[i].unwrap_or_default();
-            s.joint_pos[i] = scaling[i].angle(f.position);
-            s.joint_vel[i] = scaling[i].rate(f.velocity);
+        for (i, (sc, f)) in scaling.iter().zip(&c.feedback).enumerate() {
+            let f = f.unwrap_or_default();
+            s.joint_pos[i] = sc.angle(f.position);
+            s.joint_vel[i] = sc.rate(f.velocity);
         }
         let out = controller.step(&s);
         report.cycles += 1;
         let mut differs = false;
-        for i in 0..4 {
-            let recorded = c.recorded[i].map_or(0, |r| r.torque_permille);
-            let d = (i32::from(scaling[i].permille(out.torque[i])) - i32::from(recorded)).abs();
+        for ((sc, rec), t) in scaling.iter().zip(&c.recorded).zip(out.torque) {
+            let recorded = rec.map_or(0, |r| r.torque_permille);
+            let d = (i32::from(sc.permille(t)) - i32::from(recorded)).abs();
             report.max_permille_diff = report.max_permille_diff.max(d);
             differs |= d != 0;
         }

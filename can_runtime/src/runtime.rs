@@ -140,10 +140,9 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
                 };
                 break;
             }
-            let mut permille = [0; 4];
-            for i in 0..4 {
-                permille[i] = self.master.drives[i].scaling.permille(out.torque[i]);
-            }
+            let drives = &self.master.drives;
+            let permille: [i16; 4] =
+                std::array::from_fn(|i| drives[i].scaling.permille(out.torque[i]));
             self.master
                 .send_commands(controlword::ENABLE_OPERATION, &permille);
             let done = self.master.clock.now_ns();

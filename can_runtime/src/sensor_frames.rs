@@ -58,7 +58,7 @@ impl ImuConfig {
     }
 
     /// Frame length: up to the last byte of any field.
-    pub fn len(&self) -> usize {
+    pub fn frame_len(&self) -> usize {
         [self.pitch, self.pitch_rate, self.accel_x, self.accel_z]
             .iter()
             .map(|f| usize::from(f.offset) + 2)
@@ -77,7 +77,7 @@ impl SwitchConfig {
         Some([bit(data, &self.right)?, bit(data, &self.left)?])
     }
 
-    /// Encode contacts (the emulator's side) into a frame of [`SwitchConfig::len`] bytes.
+    /// Encode contacts (the emulator's side) into a frame of [`SwitchConfig::frame_len`] bytes.
     pub fn encode(&self, contact: [bool; 2]) -> [u8; 8] {
         let mut d = [0; 8];
         for (b, on) in [self.right, self.left].iter().zip(contact) {
@@ -89,7 +89,7 @@ impl SwitchConfig {
     }
 
     /// Frame length.
-    pub fn len(&self) -> usize {
+    pub fn frame_len(&self) -> usize {
         usize::from(self.right.byte.max(self.left.byte)) + 1
     }
 }
@@ -108,16 +108,16 @@ mod tests {
             accel: [1.23, 9.81],
         };
         let d = c.imu.encode(&r);
-        let back = c.imu.decode(&d[..c.imu.len()]).unwrap();
+        let back = c.imu.decode(&d[..c.imu.frame_len()]).unwrap();
         assert!((back.pitch - r.pitch).abs() <= 0.5e-4);
         assert!((back.pitch_rate - r.pitch_rate).abs() <= 0.5e-3);
         assert!((back.accel[1] - r.accel[1]).abs() <= 0.5e-2);
         assert!(c.imu.decode(&d[..5]).is_none());
         let s = c.switches.encode([false, true]);
         assert_eq!(
-            c.switches.decode(&s[..c.switches.len()]),
+            c.switches.decode(&s[..c.switches.frame_len()]),
             Some([false, true])
         );
-        assert_eq!(c.switches.len(), 1);
+        assert_eq!(c.switches.frame_len(), 1);
     }
 }

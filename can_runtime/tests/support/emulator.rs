@@ -156,7 +156,7 @@ impl Emulator {
         let drop = self
             .faults
             .drop_every
-            .is_some_and(|n| self.frames_after_sync % n == 0);
+            .is_some_and(|n| self.frames_after_sync.is_multiple_of(n));
         self.dropped += u32::from(drop);
         drop
     }
@@ -343,10 +343,10 @@ impl Emulator {
             accel: m.accel,
         };
         let bytes = self.imu.encode(&imu);
-        let n = self.imu.len();
+        let n = self.imu.frame_len();
         self.send(self.imu.id, &bytes[..n]);
         let s = self.switches.encode(m.touch.map(|f| f > self.threshold));
-        let n = self.switches.len();
+        let n = self.switches.frame_len();
         self.send(self.switches.id, &s[..n]);
     }
 
