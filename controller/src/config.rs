@@ -4,7 +4,7 @@
 use crate::estimator::EstimatorParams;
 use crate::gait::GaitParams;
 use crate::hqp::QpBackend;
-use crate::params::{RobotParams, SlipParams, TaskGains};
+use crate::params::{FootPlacementGains, RobotParams, SlipParams, TaskGains};
 use std::fmt;
 
 /// Everything [`crate::Controller::new`] needs.
@@ -76,6 +76,17 @@ impl Config {
         // bound ks to [k/2, 2k] and b to [0, 100] N·s/m.
         slip.bounds.lower = nalgebra::Vector4::new(0.5 * k, 0.5 * k, 0.0, 0.0);
         slip.bounds.upper = nalgebra::Vector4::new(2.0 * k, 2.0 * k, 100.0, 100.0);
+        // Eq. 5 on the whole robot. Table 3's [0.12, 0.2, 0.1] (kept for the SLIP experiment)
+        // walks flat ground in MuJoCo but rings: touchdown speeds 0.17…0.60 m/s for 25 steps
+        // before settling (max error 0.30 m/s after the start-up steps). The CoM's horizontal
+        // motion is left to the pendulum in single support (see `wbc`), whose neutral foot
+        // placement lies further ahead than K_vx = 0.12 s·v; [0.2, 0.05, 0.04] gives max error
+        // 0.06 m/s and settles within 6 steps (`slipwalk walk --scene flat`).
+        slip.foot = FootPlacementGains {
+            k_v: 0.2,
+            k_p: 0.05,
+            k_i: 0.04,
+        };
         Self {
             robot,
             slip,
