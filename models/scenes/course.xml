@@ -2,5 +2,6 @@
      out for 0.3 m/s from x = 0 (see models/terrain/make_course.py for the geometry). -->
 <mujoco model="course">
   <include file="../biped.xml"/>
+  <include file="../walker.xml"/>
   <include file="../terrain/course.xml"/>
 </mujoco>

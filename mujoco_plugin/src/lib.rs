@@ -1,4 +1,232 @@
-//! The MuJoCo actuator plugin `slipwalk.walker` (issue 6).
+//! The MuJoCo actuator plugin `slipwalk.walker` (issue 6): `libslipwalk_mujoco.so` registers
+//! it when loaded (an `.init_array` constructor; `mujoco.mj_loadPluginLibrary(path)` in Python,
+//! `mujoco_rs::prelude::load_plugin_library` in Rust, `simulate`'s plugin directory) and each
+//! instance drives the 4 joint actuators that reference it with a [`slipwalk::Controller`].
 //!
-//! Not written yet: this crate will build `libslipwalk_mujoco.so`, which registers the
-//! plugin at load time and drives a robot's 4 joint actuators with `slipwalk::Controller`.
+//! - Capabilities: actuator (writes `actuator_force` of its actuators in `mj_fwdActuation`)
+//!   and sensor with `needstage = mjSTAGE_ACC`, used only as the hook that runs after all
+//!   sensors, where the controller reads the current touch and accelerometer values. It has
+//!   no sensor outputs (a `<sensor><plugin>` on it is a compile error).
+//! - Config keys: [`walker_config::KEYS`]; defaults are the preset of the robot's mass.
+//! - `init` parses and binds; an error goes to `mju_warning` naming the key and the value, and
+//!   `init` returns −1 (the host's compile fails: Python `ValueError`, mujoco-rs `Err`).
+//!   Every callback runs inside `catch_unwind`; nothing calls `mju_error`.
+//! - State per instance in `d->plugin_data`; no global mutable state.
+//! - `mj_copyData`: the copy gets its own instance (made by its `init`) with the source's
+//!   schedule, held torque and noise generator; the controller's internal state (estimator,
+//!   gait phase, spring) is *not* copied because `slipwalk::Controller` is not `Clone` yet.
+//! - `opt.disableactuator`: if the group of one of its actuators is disabled the instance
+//!   neither steps nor writes (so a scene with the plugin also runs the in-process path).
+
+mod binding;
+mod instance;
+#[path = "../../sim/src/measurement.rs"]
+mod measurement;
+#[path = "../../sim/src/robot_preset.rs"]
+mod robot_preset;
+#[path = "../../sim/src/sensor_noise.rs"]
+mod sensor_noise;
+pub mod walker_config;
+
+use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use mujoco_rs::mujoco_c::{
+    mj_getPluginConfig, mjData, mjModel, mjp_defaultPlugin, mjp_registerPlugin, mjpPlugin, mjtNum,
+    mjtPluginCapabilityBit, mjtStage, mju_warning,
+};
+use slipwalk::Controller;
+
+use binding::Binding;
+use instance::Instance;
+use walker_config::{ConfigValueError, KEYS, WalkerConfig};
+
+/// The plugin's name in MJCF (`<plugin plugin="slipwalk.walker">`).
+pub const PLUGIN_NAME: &CStr = c"slipwalk.walker";
+
+fn warn(message: &str) {
+    let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
+    // SAFETY: a "%s" format with one NUL-terminated string argument.
+    unsafe { mju_warning(c"%s".as_ptr(), text.as_ptr()) };
+}
+
+/// Run a callback body; a panic becomes a warning and `fallback`.
+fn guarded<T>(what: &str, fallback: T, body: impl FnOnce() -> T) -> T {
+    catch_unwind(AssertUnwindSafe(body)).unwrap_or_else(|_| {
+        warn(&format!("slipwalk.walker: internal error in {what}"));
+        fallback
+    })
+}
+
+/// The instance behind `d->plugin_data[instance]`, if any.
+///
+/// # Safety
+/// `d` is valid and `instance` one of its plugin instances.
+unsafe fn instance_mut<'a>(d: *mut mjData, instance: c_int) -> Option<&'a mut Instance> {
+    // SAFETY: plugin_data holds 0 or a pointer made by `init` from a Box<Instance>.
+    unsafe {
+        let p = *(*d).plugin_data.add(instance as usize) as *mut Instance;
+        p.as_mut()
+    }
+}
+
+fn config_value(m: *const mjModel, instance: c_int, key: &str) -> String {
+    let Ok(k) = CString::new(key) else {
+        return String::new();
+    };
+    // SAFETY: m is a compiled model; the result is NULL or a NUL-terminated string.
+    let v = unsafe { mj_getPluginConfig(m, instance, k.as_ptr()) };
+    if v.is_null() {
+        String::new()
+    } else {
+        // SAFETY: as above.
+        unsafe { CStr::from_ptr(v) }.to_string_lossy().into_owned()
+    }
+}
+
+/// Build the instance: config, binding, controller.
+///
+/// # Safety
+/// `m` is a compiled model with plugin instance `instance`.
+unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, ConfigValueError> {
+    let config = WalkerConfig::parse(|key| config_value(m, instance, key))?;
+    // SAFETY: per the contract.
+    let binding = unsafe { Binding::new(&*m, instance, &config.names)? };
+    let controller_config = config.controller_config(binding.mass)?;
+    let controller = Controller::new(controller_config).map_err(|e| ConfigValueError {
+        key: "robot",
+        value: String::new(),
+        reason: e.to_string(),
+    })?;
+    Ok(Instance::new(controller, binding, config.noise))
+}
+
+unsafe extern "C" fn nstate(_m: *const mjModel, _instance: c_int) -> c_int {
+    0
+}
+
+unsafe extern "C" fn init(m: *const mjModel, d: *mut mjData, instance: c_int) -> c_int {
+    guarded("init", -1, || {
+        // SAFETY: MuJoCo passes a compiled model and its new data.
+        match unsafe { make_instance(m, instance) } {
+            Ok(made) => {
+                // SAFETY: d has nplugin entries in plugin_data.
+                unsafe {
+                    *(*d).plugin_data.add(instance as usize) =
+                        Box::into_raw(Box::new(made)) as usize
+                };
+                0
+            }
+            Err(e) => {
+                // SAFETY: m has this instance.
+                let name = unsafe { binding::instance_name(&*m, instance) };
+                let name = if name.is_empty() {
+                    format!("#{instance}")
+                } else {
+                    format!("'{name}'")
+                };
+                warn(&format!("slipwalk.walker instance {name}: {e}"));
+                -1
+            }
+        }
+    })
+}
+
+unsafe extern "C" fn destroy(d: *mut mjData, instance: c_int) {
+    guarded("destroy", (), || {
+        // SAFETY: plugin_data holds 0 or our Box pointer; cleared after the drop.
+        unsafe {
+            let slot = (*d).plugin_data.add(instance as usize);
+            let p = *slot as *mut Instance;
+            if !p.is_null() {
+                drop(Box::from_raw(p));
+            }
+            *slot = 0;
+        }
+    })
+}
+
+unsafe extern "C" fn copy(
+    dest: *mut mjData,
+    _m: *const mjModel,
+    src: *const mjData,
+    instance: c_int,
+) {
+    guarded("copy", (), || {
+        // SAFETY: both are data of the model; src's instance is only read.
+        unsafe {
+            let from = instance_mut(src as *mut mjData, instance).map(|i| i as *const Instance);
+            if let (Some(to), Some(from)) = (instance_mut(dest, instance), from)
+                && !std::ptr::eq(to, from)
+            {
+                to.copy_schedule_from(&*from);
+            }
+        }
+    })
+}
+
+unsafe extern "C" fn reset(
+    _m: *const mjModel,
+    _state: *mut mjtNum,
+    plugin_data: *mut c_void,
+    _instance: c_int,
+) {
+    guarded("reset", (), || {
+        // SAFETY: plugin_data is the pointer `init` stored (or null).
+        if let Some(i) = unsafe { (plugin_data as *mut Instance).as_mut() } {
+            i.reset();
+        }
+    })
+}
+
+unsafe extern "C" fn compute(
+    m: *const mjModel,
+    d: *mut mjData,
+    instance: c_int,
+    capability: c_int,
+) {
+    guarded("compute", (), || {
+        // SAFETY: MuJoCo passes the model and data of this instance.
+        unsafe {
+            let Some(i) = instance_mut(d, instance) else {
+                return;
+            };
+            if capability == mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int {
+                i.sense(&*m, &*d);
+            } else if capability == mjtPluginCapabilityBit::mjPLUGIN_ACTUATOR as c_int {
+                i.actuate(&*m, &mut *d);
+            }
+        }
+    })
+}
+
+extern "C" fn register() {
+    guarded("registration", (), || {
+        let keys: Vec<CString> = KEYS.iter().filter_map(|k| CString::new(*k).ok()).collect();
+        let attributes: Vec<*const c_char> = keys.iter().map(|k| k.as_ptr()).collect();
+        // SAFETY: mjpPlugin is plain data; mjp_defaultPlugin fills it; MuJoCo copies the name
+        // and attributes in mjp_registerPlugin.
+        unsafe {
+            let mut p: mjpPlugin = std::mem::zeroed();
+            mjp_defaultPlugin(&mut p);
+            p.name = PLUGIN_NAME.as_ptr();
+            p.nattribute = attributes.len() as c_int;
+            p.attributes = attributes.as_ptr();
+            p.capabilityflags = mjtPluginCapabilityBit::mjPLUGIN_ACTUATOR as c_int
+                | mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int;
+            p.needstage = mjtStage::mjSTAGE_ACC as c_int;
+            p.nstate = Some(nstate);
+            p.init = Some(init);
+            p.destroy = Some(destroy);
+            p.copy = Some(copy);
+            p.reset = Some(reset);
+            p.compute = Some(compute);
+            mjp_registerPlugin(&p);
+        }
+    })
+}
+
+/// Registers the plugin when the library is loaded.
+#[used]
+#[unsafe(link_section = ".init_array")]
+static REGISTER: extern "C" fn() = register;

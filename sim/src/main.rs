@@ -10,7 +10,7 @@ use slipwalk_sim::plot::{Panel, Series, panels_png};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
-use slipwalk_sim::walk::{self, WalkOptions};
+use slipwalk_sim::walk::{self, Driver, WalkOptions};
 use slipwalk_sim::{csv, scene, stats, walk_report};
 
 #[derive(Parser)]
@@ -73,6 +73,12 @@ enum Command {
         /// Output directory (default out/<scene name>).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Run the controller in this process on the robot's motors instead of the scene's
+        /// slipwalk.walker MuJoCo plugin (the default; libslipwalk_mujoco.so next to this
+        /// binary or $SLIPWALK_MUJOCO_PLUGIN). Needed for --speed/--noise/--qp that differ
+        /// from the plugin's <config>.
+        #[arg(long)]
+        inprocess: bool,
     },
 }
 
@@ -89,11 +95,17 @@ fn main() -> ExitCode {
             qp,
             ground_truth,
             out,
+            inprocess,
         } => scene::resolve(&scene)
             .map_err(|e| e.to_string())
             .and_then(|scene| {
                 let out = out.unwrap_or_else(|| Path::new("out").join(&scene.name));
                 let options = WalkOptions {
+                    driver: if inprocess {
+                        Driver::InProcess
+                    } else {
+                        Driver::Plugin
+                    },
                     robot,
                     speed,
                     duration,

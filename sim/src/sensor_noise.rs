@@ -17,7 +17,7 @@ use rand::SeedableRng;
 use rand::rngs::Xoshiro256PlusPlus;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::sensor_map::Measurement;
+use crate::measurement::Measurement;
 
 /// The standard deviations of the noise.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

@@ -3,6 +3,11 @@
 //! call the walker, write its torques to the actuators by name ([`ActuatorMap`]) and hold them
 //! for the `round(0.002 / timestep)` physics steps of the tick, pushes applied per step. The
 //! true state ([`GroundTruth`]) is read for metrics and fall detection only.
+//!
+//! [`Driver::Plugin`] (the CLI's default): the scene's `slipwalk.walker` plugin instance
+//! (models/walker.xml, `libslipwalk_mujoco.so`) computes the torques inside that `mj_forward`
+//! from the same sensors, and the runner only reads them back; [`Driver::InProcess`] disables the
+//! plugin's actuator group and drives the robot's motors with an in-process [`Controller`].
 
 use std::time::Instant;
 
@@ -11,12 +16,14 @@ use mujoco_rs::prelude::*;
 use slipwalk::gait::TouchdownReport;
 use slipwalk::hqp::QpBackend;
 use slipwalk::model::Foot;
-use slipwalk::{Config, Controller, Diagnostics, Sensors, Status};
+use slipwalk::{Actuation, Config, Controller, Diagnostics, Sensors, Status};
 
 use crate::actuator_map::ActuatorMap;
 use crate::fall::{FallDetector, FallReason};
 use crate::ground_truth::{GroundTruth, TrueState};
 use crate::name_binding::{self, BindError};
+use crate::plugin_actuators::{self, PluginActuators};
+use crate::plugin_library;
 use crate::push::{self, Push};
 use crate::robot_preset::Robot;
 use crate::scene::Scene;
@@ -30,10 +37,21 @@ pub const CONTROL_PERIOD: f64 = 0.002;
 /// Runs longer than this (simulated s) show a progress bar when asked for.
 const PROGRESS_MIN_DURATION: f64 = 3.0;
 
+/// Who computes the torques.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Driver {
+    /// The scene's `slipwalk.walker` plugin instance.
+    Plugin,
+    /// An in-process [`Controller`] writing the motors' `ctrl` (plugin actuators disabled).
+    #[default]
+    InProcess,
+}
+
 /// A run's set-up.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WalkOptions {
     pub scene: Scene,
+    pub driver: Driver,
     /// The controller preset; `None`: from the model's mass ([`Robot::from_mass`]).
     pub robot: Option<Robot>,
     /// Desired speed (m/s).
@@ -53,6 +71,7 @@ impl WalkOptions {
     pub fn new(scene: Scene) -> Self {
         Self {
             scene,
+            driver: Driver::default(),
             robot: None,
             speed: 0.3,
             duration: 20.0,
@@ -197,24 +216,172 @@ pub fn controller_config(setup: &WalkSetup) -> Config {
     config
 }
 
-/// Run the walking controller (in process) in the scene.
-pub fn run(options: &WalkOptions) -> Result<WalkRun, WalkError> {
-    run_with(options, |setup| {
-        Controller::new(controller_config(setup)).map_err(|e| WalkError::Walker(e.to_string()))
-    })
+/// Compile a scene for `driver`: the plugin library is loaded first if it can be found (a
+/// scene that attaches the plugin needs it); for [`Driver::InProcess`] the plugin actuators'
+/// groups are disabled (the instance then neither steps nor writes).
+pub fn load_model(path: &std::path::Path, driver: Driver) -> Result<MjModel, WalkError> {
+    let library = plugin_library::load();
+    let mut model = MjModel::from_xml(path).map_err(|e| WalkError::Load {
+        path: path.display().to_string(),
+        message: match &library {
+            Err(why) => format!("{e} ({why})"),
+            Ok(()) => e.to_string(),
+        },
+    })?;
+    let groups = plugin_actuators::plugin_groups(&model);
+    match driver {
+        Driver::InProcess => model.opt_mut().disableactuator |= groups,
+        Driver::Plugin if groups == 0 => {
+            return Err(WalkError::Options(format!(
+                "{} attaches no slipwalk.walker plugin (models/walker.xml): pass --inprocess",
+                path.display()
+            )));
+        }
+        Driver::Plugin => {}
+    }
+    Ok(model)
 }
 
-/// Load the scene and run the walker `make` builds for it.
+/// The value of `key` in the config of the model's first plugin instance ("" if unset).
+fn plugin_config(model: &MjModel, key: &str) -> String {
+    let Ok(k) = std::ffi::CString::new(key) else {
+        return String::new();
+    };
+    // SAFETY: a compiled model; the result is NULL or a NUL-terminated string.
+    let v = unsafe { mujoco_rs::mujoco_c::mj_getPluginConfig(model.ffi(), 0, k.as_ptr()) };
+    if v.is_null() {
+        return String::new();
+    }
+    // SAFETY: as above.
+    unsafe { std::ffi::CStr::from_ptr(v) }
+        .to_string_lossy()
+        .trim()
+        .to_owned()
+}
+
+/// The plugin runs with the scene's `<config>`: options it would have to know must agree.
+fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), WalkError> {
+    let speed = plugin_config(model, "speed");
+    let speed_value = if speed.is_empty() {
+        0.3
+    } else {
+        speed.parse().unwrap_or(f64::NAN)
+    };
+    let noise = plugin_config(model, "noise");
+    let noise_value = match noise.as_str() {
+        "" | "off" => None,
+        v => v.parse().ok(),
+    };
+    let qp = plugin_config(model, "qp");
+    let qp_value = if qp.is_empty() {
+        QpBackend::default()
+    } else {
+        qp.parse().unwrap_or(options.qp)
+    };
+    let robot = plugin_config(model, "robot");
+    let mismatch = if speed_value != options.speed {
+        Some(format!(
+            "--speed {} but the plugin's speed is {speed_value}",
+            options.speed
+        ))
+    } else if noise_value != options.noise {
+        Some(format!(
+            "--noise {:?} but the plugin's noise is {noise:?}",
+            options.noise
+        ))
+    } else if qp_value != options.qp {
+        Some(format!(
+            "--qp {:?} but the plugin's qp is {qp:?}",
+            options.qp
+        ))
+    } else if let Some(r) = options
+        .robot
+        .filter(|r| !robot.is_empty() && robot != "auto" && robot != r.as_str())
+    {
+        Some(format!("--robot {r} but the plugin's robot is {robot}"))
+    } else {
+        None
+    };
+    match mismatch {
+        Some(m) => Err(WalkError::Options(format!(
+            "{m}: set the <config> of the scene's slipwalk.walker instance, or pass --inprocess"
+        ))),
+        None => Ok(()),
+    }
+}
+
+/// Run the walking controller in the scene, by plugin or in process (`options.driver`).
+pub fn run(options: &WalkOptions) -> Result<WalkRun, WalkError> {
+    match options.driver {
+        Driver::InProcess => run_with(options, |setup| {
+            Controller::new(controller_config(setup)).map_err(|e| WalkError::Walker(e.to_string()))
+        }),
+        Driver::Plugin => run_drive::<Controller, _>(options, |_, model| {
+            Ok(Drive::Plugin(PluginActuators::new(model)?))
+        }),
+    }
+}
+
+/// Load the scene and run the walker `make` builds for it (in process).
 pub fn run_with<W, F>(options: &WalkOptions, make: F) -> Result<WalkRun, WalkError>
 where
     W: Walker,
     F: FnOnce(&WalkSetup) -> Result<W, WalkError>,
 {
+    let options = WalkOptions {
+        driver: Driver::InProcess,
+        ..options.clone()
+    };
+    run_drive(&options, |setup, model| {
+        Ok(Drive::InProcess {
+            walker: make(setup)?,
+            actuators: ActuatorMap::new(model)?,
+        })
+    })
+}
+
+/// What produces a tick's torques.
+enum Drive<W> {
+    InProcess {
+        walker: W,
+        actuators: ActuatorMap,
+    },
+    /// The plugin stepped in the tick's `mj_forward`; its torques are read back.
+    Plugin(PluginActuators),
+}
+
+impl<W: Walker> Drive<W> {
+    fn tick(&mut self, data: &mut MjData<&MjModel>, input: &Sensors) -> Actuation {
+        match self {
+            Self::InProcess { walker, actuators } => {
+                let out = walker.step(input);
+                actuators.write(data, &out.torque);
+                out
+            }
+            Self::Plugin(plugin) => {
+                // The tick's mj_forward applied the previous torques before the plugin stepped;
+                // recompute the actuation stage to read the new ones (mj_step recomputes it).
+                data.fwd_actuation();
+                Actuation {
+                    torque: plugin.read(data),
+                    status: Status::Walking,
+                    diagnostics: Diagnostics::default(),
+                }
+            }
+        }
+    }
+}
+
+fn run_drive<W, F>(options: &WalkOptions, make: F) -> Result<WalkRun, WalkError>
+where
+    W: Walker,
+    F: FnOnce(&WalkSetup, &MjModel) -> Result<Drive<W>, WalkError>,
+{
     validate(options)?;
-    let model = MjModel::from_xml(&options.scene.path).map_err(|e| WalkError::Load {
-        path: options.scene.path.display().to_string(),
-        message: e.to_string(),
-    })?;
+    let model = load_model(&options.scene.path, options.driver)?;
+    if options.driver == Driver::Plugin {
+        check_plugin_options(&model, options)?;
+    }
     let mass = sensor_map::total_mass(&model);
     let robot = match options.robot {
         Some(r) => r,
@@ -223,7 +390,6 @@ where
     let timestep = model.opt().timestep;
     let substeps = steps_per_tick(timestep)?;
     let sensors = SensorMap::new(&model)?;
-    let actuators = ActuatorMap::new(&model)?;
     let truth = GroundTruth::new(&model)?;
     let start_pose = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "walk_start")?;
     let threshold = sensor_map::contact_threshold(&model);
@@ -235,7 +401,7 @@ where
         speed: options.speed,
         qp: options.qp,
     };
-    let mut walker = make(&setup)?;
+    let mut drive = make(&setup, &model)?;
     let sigmas = NoiseSigmas::for_weight(weight);
     let mut noise = options.noise.map(|seed| SensorNoise::new(seed, sigmas));
 
@@ -262,9 +428,8 @@ where
         let input = m.sensors(threshold);
         let state = truth.read(&mut data);
         let t0 = Instant::now();
-        let out = walker.step(&input);
+        let out = drive.tick(&mut data, &input);
         let tick_us = t0.elapsed().as_secs_f64() * 1e6;
-        actuators.write(&mut data, &out.torque);
         let time = data.time();
         if let Some(td) = out.diagnostics.touchdown {
             steps.push(step_record(&steps, time, &out.diagnostics, td, &state));

@@ -2,5 +2,6 @@
      robot walked in the same environment"); geometry in models/terrain/make_course.py. -->
 <mujoco model="course_large">
   <include file="../../biped_large.xml"/>
+  <include file="../../walker.xml"/>
   <include file="../../terrain/course.xml"/>
 </mujoco>

@@ -1,0 +1,109 @@
+//! One `slipwalk.walker` instance: its controller, binding and the 500 Hz schedule.
+//!
+//! MuJoCo calls [`Instance::sense`] at the end of every `mj_forward` (all sensors, including
+//! the acceleration-stage touch and accelerometer, are then current) and [`Instance::actuate`]
+//! in `mj_fwdActuation`. `sense` steps the controller once per 2 ms control period (guarded
+//! by `d->time`, so repeated `mj_forward` calls are idempotent); `actuate` writes the torques
+//! of the last step and holds them between ticks. So the torque computed from the state at
+//! time t drives the physics from the next `mj_fwdActuation` on: at once when the host calls
+//! `mj_forward` before `mj_step` (as `slipwalk walk` does), one physics step later in a plain
+//! `mj_step` loop (a 0.5 ms actuation latency).
+
+use slipwalk::{Actuation, Controller};
+
+use crate::binding::Binding;
+use crate::measurement::CONTACT_THRESHOLD_WEIGHTS;
+use crate::sensor_noise::{NoiseSigmas, SensorNoise};
+
+/// The controller period (s), paper §1.
+pub const CONTROL_PERIOD: f64 = 0.002;
+
+/// An instance's state (lives in `d->plugin_data[instance]`).
+pub struct Instance {
+    controller: Controller,
+    binding: Binding,
+    /// Contact when touch > this (N).
+    threshold: f64,
+    noise_seed: Option<u64>,
+    noise: Option<SensorNoise>,
+    /// The controller steps at the first `sense` with `time >= next_tick − timestep / 2`.
+    next_tick: f64,
+    last: Actuation,
+}
+
+impl Instance {
+    pub fn new(controller: Controller, binding: Binding, noise_seed: Option<u64>) -> Self {
+        let threshold = CONTACT_THRESHOLD_WEIGHTS * binding.weight;
+        let mut instance = Self {
+            controller,
+            threshold,
+            noise_seed,
+            noise: None,
+            next_tick: f64::NEG_INFINITY,
+            last: Actuation::default(),
+            binding,
+        };
+        instance.reset();
+        instance
+    }
+
+    /// Back to the state after [`Instance::new`]: the controller reset, zero torque, the noise
+    /// re-seeded, the next `sense` steps.
+    pub fn reset(&mut self) {
+        self.controller.reset();
+        self.next_tick = f64::NEG_INFINITY;
+        self.last = Actuation::default();
+        self.noise = self
+            .noise_seed
+            .map(|seed| SensorNoise::new(seed, NoiseSigmas::for_weight(self.binding.weight)));
+    }
+
+    /// Copy everything but the controller's internal state from `src` (see the crate docs).
+    pub fn copy_schedule_from(&mut self, src: &Instance) {
+        self.next_tick = src.next_tick;
+        self.last = src.last;
+        self.noise.clone_from(&src.noise);
+    }
+
+    /// After the sensors: step the controller if a control period has begun.
+    ///
+    /// # Safety
+    /// `m`, `d` are the model and data this instance was made for.
+    pub unsafe fn sense(
+        &mut self,
+        m: &mujoco_rs::mujoco_c::mjModel,
+        d: &mujoco_rs::mujoco_c::mjData,
+    ) {
+        // SAFETY: per the contract.
+        if unsafe { self.binding.disabled(m) } || d.time + 0.5 * m.opt.timestep < self.next_tick {
+            return;
+        }
+        // SAFETY: per the contract.
+        let mut reading = unsafe { self.binding.read(d) };
+        if let Some(noise) = self.noise.as_mut() {
+            noise.apply(&mut reading);
+        }
+        self.last = self.controller.step(&reading.sensors(self.threshold));
+        self.next_tick = d.time + CONTROL_PERIOD;
+    }
+
+    /// In `mj_fwdActuation`: write the held torques (zero while disabled).
+    ///
+    /// # Safety
+    /// `m`, `d` are the model and data this instance was made for.
+    pub unsafe fn actuate(
+        &self,
+        m: &mujoco_rs::mujoco_c::mjModel,
+        d: &mut mujoco_rs::mujoco_c::mjData,
+    ) {
+        // SAFETY: per the contract.
+        unsafe {
+            let torque = if self.binding.disabled(m) {
+                [0.0; 4]
+            } else {
+                self.last.torque
+            };
+            self.binding.write(d, &torque);
+        }
+    }
+}

@@ -1,0 +1,68 @@
+//! Issue 6: `slipwalk walk` through the `slipwalk.walker` MuJoCo plugin (libslipwalk_mujoco.so,
+//! built by `cargo build --release -p slipwalk-mujoco`; `cargo xtask test` does it first) and
+//! through the in-process controller give the same trajectory on flat ground.
+
+use slipwalk_sim::scene;
+use slipwalk_sim::walk::{self, Driver, WalkOptions};
+
+#[test]
+fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
+    let options = |driver| WalkOptions {
+        driver,
+        duration: 5.0,
+        ..WalkOptions::new(scene::resolve("flat").unwrap())
+    };
+    let plugin = walk::run(&options(Driver::Plugin)).unwrap();
+    let inprocess = walk::run(&options(Driver::InProcess)).unwrap();
+    assert_eq!(plugin.ticks.len(), 2500, "the plugin run ended early");
+    assert_eq!(plugin.ticks.len(), inprocess.ticks.len());
+    let mut worst = 0.0_f64;
+    for (p, i) in plugin.ticks.iter().zip(&inprocess.ticks) {
+        assert_eq!(p.time, i.time);
+        let (a, b) = (&p.truth, &i.truth);
+        let values = |t: &slipwalk_sim::ground_truth::TrueState| {
+            [
+                t.com[0],
+                t.com[1],
+                t.com_vel[0],
+                t.com_vel[1],
+                t.pitch,
+                t.hip[0],
+                t.hip[1],
+                t.feet[0][0],
+                t.feet[0][1],
+                t.feet[1][0],
+                t.feet[1][1],
+            ]
+        };
+        for (x, y) in values(a).iter().zip(values(b)) {
+            worst = worst.max((x - y).abs());
+        }
+        for (x, y) in p.torque.iter().zip(i.torque) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    assert!(worst <= 1e-9, "largest difference {worst:e}");
+    // The runs walked (not stood still): the hip moved forward.
+    let end = &plugin.ticks.last().unwrap().truth;
+    assert!(
+        end.hip[0] > plugin.ticks[0].truth.hip[0] + 0.2,
+        "{:?}",
+        end.hip
+    );
+}
+
+#[test]
+fn plugin_mode_rejects_options_the_scene_config_does_not_have() {
+    let options = WalkOptions {
+        driver: Driver::Plugin,
+        speed: 0.5,
+        duration: 0.1,
+        ..WalkOptions::new(scene::resolve("flat").unwrap())
+    };
+    let e = walk::run(&options).unwrap_err().to_string();
+    assert!(
+        e.contains("--speed 0.5") && e.contains("--inprocess"),
+        "{e}"
+    );
+}
