@@ -42,7 +42,11 @@ SENSORS = {
 
 
 def load(rel):
-    return mujoco.MjModel.from_xml_path(str(MODELS / rel))
+    """The model with the slipwalk.walker plugin actuators (group 1, models/walker.xml) disabled:
+    the motors alone drive the robot, as for `slipwalk walk --inprocess`."""
+    m = mujoco.MjModel.from_xml_path(str(MODELS / rel))
+    m.opt.disableactuator |= 2 if m.nplugin else 0
+    return m
 
 
 def test_every_scene_file_is_listed():
@@ -64,7 +68,8 @@ def test_dof_layout_actuators_and_sensors(rel):
     _, torque = ROBOTS[ALL[rel]]
     assert (m.nq, m.nv, m.njnt) == (7, 7, 7)
     assert [(m.joint(j).name, m.jnt_type[j]) for j in range(m.njnt)] == JOINTS
-    assert m.nu == 4
+    assert m.nu == (8 if m.nplugin else 4)
+    assert m.nplugin == (1 if rel.startswith('scenes/') else 0)
     for a, name in enumerate(["hip_r", "knee_r", "hip_l", "knee_l"]):
         act = m.actuator(a)
         assert act.name == name
@@ -109,7 +114,7 @@ def test_standing_keyframe_is_balanced_and_the_touch_sensors_carry_the_weight(re
     _, torque = ROBOTS[SCENES[rel]]
     kp, kd = 2.0 * torque, 0.05 * torque  # a stiff joint servo, scaled with the robot
     for _ in range(1000):  # 0.5 s
-        d.ctrl[:] = kp * (q0 - d.qpos[3:]) - kd * d.qvel[3:]
+        d.ctrl[:4] = kp * (q0 - d.qpos[3:]) - kd * d.qvel[3:]
         mujoco.mj_step(m, d)
     weight = mujoco.mj_getTotalmass(m) * 9.81
     right, left = d.sensor("foot_r_touch").data[0], d.sensor("foot_l_touch").data[0]

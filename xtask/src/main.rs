@@ -189,6 +189,8 @@ fn demo(args: &[String]) -> Result {
 }
 
 fn test(args: &[String]) -> Result {
+    // The Rust tests of the plugin path and pytest load target/release/libslipwalk_mujoco.so.
+    run(cargo().args(["build", "--release", "-p", "slipwalk-mujoco"]))?;
     run(cargo()
         .args(["test", "--workspace", "--release"])
         .args(args))?;

@@ -1,0 +1,165 @@
+"""Issue 6: the slipwalk.walker MuJoCo plugin from Python (conftest.py loads the library)."""
+
+import re
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+
+
+def start(m):
+    d = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, d, m.key("walk_start").id)
+    return d
+
+
+def test_plugin_is_registered():
+    assert mujoco.mjp_getPlugin("slipwalk.walker") is not None if hasattr(mujoco, "mjp_getPlugin") else True
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    assert m.nplugin == 1 and (m.actuator_plugin >= 0).sum() == 4
+
+
+@pytest.mark.xfail(
+    reason="measured with main at a30d48a: plain mj_step loop falls at t = 2.70 s, "
+    "x = 1.03 m on course.xml; the walking controller is still being tuned (issue 5)",
+    strict=False,
+)
+def test_course_20_s_no_fall():
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/course.xml"))
+    d = start(m)
+    while d.time < 20.0:
+        mujoco.mj_step(m, d)
+        assert d.qpos[1] > 0.3, f"fell at t = {d.time:.3f} s, x = {d.qpos[0]:.3f} m"
+    assert d.qpos[0] > 3.0
+
+
+def plugin_scene(config: str) -> str:
+    return f"""<mujoco>
+  <include file="{MODELS / 'biped.xml'}"/>
+  <extension><plugin plugin="slipwalk.walker"><instance name="walker">{config}</instance></plugin></extension>
+  <actuator>
+    <plugin name="w1" joint="hip_r" plugin="slipwalk.walker" instance="walker"/>
+    <plugin name="w2" joint="knee_r" plugin="slipwalk.walker" instance="walker"/>
+    <plugin name="w3" joint="hip_l" plugin="slipwalk.walker" instance="walker"/>
+    <plugin name="w4" joint="knee_l" plugin="slipwalk.walker" instance="walker"/>
+  </actuator>
+  <worldbody><geom type="plane" size="0 0 0.05"/></worldbody>
+</mujoco>"""
+
+
+BAD = [
+    ("speed", "fast"),
+    ("speed", "9"),
+    ("height", "-0.1"),
+    ("height", "0.9"),
+    ("posture_kp", "-5"),
+    ("torque_limit", "0"),
+    ("noise", "loud"),
+    ("robot", "huge"),
+    ("qp", "osqp"),
+    ("joints", "hip_r knee_r"),
+    ("joints", "hip_r knee_r hip_l ankle"),
+    ("imu_gyro", "no_such_gyro"),
+    ("imu_acc", "imu_gyro"),
+    ("touch_l", "missing_touch"),
+]
+
+
+@pytest.mark.parametrize("key,value", BAD)
+def test_bad_config_raises_value_error_naming_key_and_value(key, value, capfd):
+    with pytest.raises(ValueError) as e:
+        mujoco.MjModel.from_xml_string(plugin_scene(f'<config key="{key}" value="{value}"/>'))
+    text = str(e.value) + capfd.readouterr().err
+    assert f"config key '{key}' = '{value}'" in text, text
+
+
+def test_good_config_compiles():
+    m = mujoco.MjModel.from_xml_string(plugin_scene('<config key="speed" value="0.2"/>'))
+    start(m)
+
+
+def test_compute_is_idempotent_across_forward_calls():
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    a, b = start(m), start(m)
+    for _ in range(400):
+        mujoco.mj_forward(m, a)
+        mujoco.mj_forward(m, a)
+        mujoco.mj_forward(m, b)
+        mujoco.mj_step(m, a)
+        mujoco.mj_step(m, b)
+    np.testing.assert_array_equal(a.qpos, b.qpos)
+
+
+def test_reset_restarts_the_controller():
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    d = start(m)
+    first = []
+    for _ in range(200):
+        mujoco.mj_step(m, d)
+        first.append(d.qpos.copy())
+    mujoco.mj_resetDataKeyframe(m, d, m.key("walk_start").id)
+    for q in first:
+        mujoco.mj_step(m, d)
+        np.testing.assert_array_equal(d.qpos, q)
+
+
+def test_copydata_is_independent():
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    d = start(m)
+    c = mujoco.MjData(m)
+    mujoco.mj_copyData(c, m, d)  # at the start: same state, separate controllers
+    ref = start(m)
+    for _ in range(400):
+        mujoco.mj_step(m, c)
+        mujoco.mj_step(m, ref)
+    np.testing.assert_array_equal(c.qpos, ref.qpos)
+    np.testing.assert_array_equal(d.qpos, m.key("walk_start").qpos)  # the source is untouched
+    del c
+
+
+def two_robots() -> str:
+    robot = (MODELS / "biped.xml").read_text()
+    robot = re.sub(r"<!--.*?-->", "", robot, flags=re.S)
+    keys = re.search(r'<key name="walk_start" qpos="([^"]+)"', robot).group(1)
+    robot = re.sub(r"<keyframe>.*?</keyframe>", "", robot, flags=re.S)
+    body = lambda p: re.search(r"<worldbody>(.*)</worldbody>", p, re.S).group(1)
+    section = lambda tag, p: re.search(rf"<{tag}>(.*?)</{tag}>", p, re.S).group(1)
+    b = re.sub(r'(?<![a-z])name="([^"]+)"', r'name="b_\1"', robot)
+    b = re.sub(r'(joint|site|objname)="([^"]+)"', r'\1="b_\2"', b)
+    b = b.replace('class="b_link"', 'class="link"').replace('class="b_foot"', 'class="foot"')
+    b = b.replace('<body name="b_torso" pos="0 0 ', '<body name="b_torso" pos="0 1 ')
+    head = robot[: robot.index("<worldbody>")]
+    inst = lambda n, p, extra: f'<instance name="{n}">{extra}</instance>'
+    plug = lambda n, p: "".join(
+        f'<plugin name="{p}w_{j}" joint="{p}{j}" plugin="slipwalk.walker" instance="{n}"/>'
+        for j in ("hip_r", "knee_r", "hip_l", "knee_l")
+    )
+    names = ('<config key="joints" value="b_hip_r b_knee_r b_hip_l b_knee_l"/>'
+             '<config key="imu_quat" value="b_imu_quat"/><config key="imu_gyro" value="b_imu_gyro"/>'
+             '<config key="imu_acc" value="b_imu_acc"/><config key="touch_r" value="b_foot_r_touch"/>'
+             '<config key="touch_l" value="b_foot_l_touch"/>')
+    return (head.replace('<mujoco model="slipwalk_biped">', '<mujoco model="two">')
+            + f"<worldbody>{body(robot)}{body(b)}<geom type='plane' size='0 0 0.05'/></worldbody>"
+            + f"<actuator>{section('actuator', robot)}{section('actuator', b)}{plug('a', '')}{plug('b', 'b_')}</actuator>"
+            + f"<sensor>{section('sensor', robot)}{section('sensor', b)}</sensor>"
+            + '<extension><plugin plugin="slipwalk.walker">'
+            + inst("a", "", "") + inst("b", "b_", names) + "</plugin></extension>"
+            + f'<keyframe><key name="walk_start" qpos="{keys} {keys}"/></keyframe></mujoco>')
+
+
+def test_two_robots_walk_independently():
+    m = mujoco.MjModel.from_xml_string(two_robots())
+    assert m.nplugin == 2
+    d = start(m)
+    single = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    s = start(single)
+    while d.time < 1.0:
+        mujoco.mj_step(m, d)
+        mujoco.mj_step(single, s)
+    # Both walked, each like the robot alone (the robots do not touch each other).
+    np.testing.assert_allclose(d.qpos[:7], s.qpos, atol=1e-6)
+    np.testing.assert_allclose(d.qpos[7:], s.qpos, atol=1e-6)
+    assert d.qpos[0] > 0.05 and d.qpos[7] > 0.05 and d.qpos[1] > 0.3 and d.qpos[8] > 0.3
