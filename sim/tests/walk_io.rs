@@ -124,7 +124,7 @@ impl Rng {
 #[test]
 fn sensors_match_mujoco_state() {
     for file in ["scenes/flat.xml", "scenes/large/flat.xml"] {
-        let model = MjModel::from_xml(models().join(file)).unwrap();
+        let model = walk::load_model(&models().join(file), walk::Driver::InProcess).unwrap();
         let map = SensorMap::new(&model).unwrap();
         let mut data = model.make_data();
         let mut rng = Rng(11);
@@ -166,7 +166,8 @@ fn sensors_match_mujoco_state() {
 /// reads the specific force −g in the torso frame: [−g sin θ, g cos θ] at pitch θ.
 #[test]
 fn accelerometer_reads_gravity_when_static() {
-    let model = MjModel::from_xml(models().join("scenes/flat.xml")).unwrap();
+    let model =
+        walk::load_model(&models().join("scenes/flat.xml"), walk::Driver::InProcess).unwrap();
     let map = SensorMap::new(&model).unwrap();
     let mut data = model.make_data();
     let mut rng = Rng(5);
@@ -246,7 +247,7 @@ fn push_applies_its_impulse_in_its_window() {
             t.time + walk::CONTROL_PERIOD > push.time && t.time < push.time + push.duration;
         assert_eq!(t.push_force != 0.0, inside, "t {}", t.time);
     }
-    let model = MjModel::from_xml(&options.scene.path).unwrap();
+    let model = walk::load_model(&options.scene.path, walk::Driver::InProcess).unwrap();
     let mass = sensor_map::total_mass(&model);
     for t in &run.ticks {
         let expected = push.impulse * ((t.time - push.time) / push.duration).clamp(0.0, 1.0);

@@ -15,3 +15,20 @@ pub fn workspace_root() -> PathBuf {
 pub fn models_dir() -> PathBuf {
     workspace_root().join("models")
 }
+
+/// Compile a scene of models/scenes for driving its motors directly: loads
+/// target/release/libslipwalk_mujoco.so (scenes attach the slipwalk.walker plugin; `cargo xtask
+/// test` builds it) and disables the plugin's actuator group 1 (models/walker.xml).
+pub fn load_scene_for_motors(path: &std::path::Path) -> mujoco_rs::prelude::MjModel {
+    let library = workspace_root().join("target/release/libslipwalk_mujoco.so");
+    assert!(
+        library.is_file(),
+        "{} missing: cargo build --release -p slipwalk-mujoco",
+        library.display()
+    );
+    mujoco_rs::wrappers::mj_plugin::load_plugin_library(&library).expect("plugin path");
+    let mut model = mujoco_rs::prelude::MjModel::from_xml(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    model.opt_mut().disableactuator |= 1 << 1;
+    model
+}

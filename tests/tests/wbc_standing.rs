@@ -19,7 +19,7 @@ impl Plant {
     fn flat() -> Self {
         let path = models_dir().join("scenes/flat.xml");
         Self {
-            model: MjModel::from_xml(&path).expect("flat.xml compiles"),
+            model: slipwalk_tests::load_scene_for_motors(&path),
         }
     }
 }
