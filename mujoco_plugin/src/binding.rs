@@ -270,9 +270,9 @@ impl Binding {
     /// # Safety
     /// `d` is data of the model this binding was made for.
     pub unsafe fn write(&self, d: &mut mjData, torque: &[f64; 4]) {
-        for i in 0..4 {
-            // SAFETY: force[i] is an actuator_force address of the model.
-            unsafe { *d.actuator_force.add(self.force[i]) = torque[i] / self.gear[i] };
+        for ((&adr, &gear), &t) in self.force.iter().zip(&self.gear).zip(torque) {
+            // SAFETY: adr is an actuator_force address of the model.
+            unsafe { *d.actuator_force.add(adr) = t / gear };
         }
     }
 }

@@ -294,13 +294,11 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
             "--qp {:?} but the plugin's qp is {qp:?}",
             options.qp
         ))
-    } else if let Some(r) = options
-        .robot
-        .filter(|r| !robot.is_empty() && robot != "auto" && robot != r.as_str())
-    {
-        Some(format!("--robot {r} but the plugin's robot is {robot}"))
     } else {
-        None
+        options
+            .robot
+            .filter(|r| !robot.is_empty() && robot != "auto" && robot != r.as_str())
+            .map(|r| format!("--robot {r} but the plugin's robot is {robot}"))
     };
     match mismatch {
         Some(m) => Err(WalkError::Options(format!(
