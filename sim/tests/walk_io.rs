@@ -4,7 +4,6 @@
 
 use std::path::PathBuf;
 
-use mujoco_rs::prelude::*;
 use slipwalk::{Actuation, Sensors, Status};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::scene::{self, Scene};
