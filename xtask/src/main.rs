@@ -192,7 +192,7 @@ fn test(args: &[String]) -> Result {
     // The Rust tests of the plugin path and pytest load target/release/libslipwalk_mujoco.so.
     run(cargo().args(["build", "--release", "-p", "slipwalk-mujoco"]))?;
     run(cargo()
-        .args(["test", "--workspace", "--release"])
+        .args(["test", "--workspace", "--release", "--no-fail-fast"])
         .args(args))?;
     run(Command::new(root().join(".venv/bin/python")).args(["-m", "pytest", "-q", "tests/python"]))
 }

@@ -15,6 +15,7 @@ use slipwalk_can::emcy::Emergency;
 use slipwalk_can::nmt::NodeState;
 use slipwalk_can::pdo::{Command, Feedback, RPDO1_MAP, TPDO1_MAP};
 use slipwalk_can::scaling::JointScaling;
+use slipwalk_sim::walk;
 use slipwalk_can::sdo::{Request, Response, abort};
 use slipwalk_can::sensor_frames::ImuReading;
 use slipwalk_sim::actuator_map::ActuatorMap;
@@ -98,7 +99,8 @@ impl Emulator {
     /// The robot for `config` on `bus`.
     pub fn new(config: &RobotConfig, bus: SocketBus) -> Self {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/scenes/flat.xml");
-        let model: &'static MjModel = Box::leak(Box::new(MjModel::from_xml(path).unwrap()));
+        let model = walk::load_model(std::path::Path::new(path), walk::Driver::InProcess).unwrap();
+        let model: &'static MjModel = Box::leak(Box::new(model));
         let key = name_binding::id(model, MjtObjBase::mjOBJ_KEY, "walk_start").unwrap();
         let mut data = model.make_data();
         data.reset_keyframe(key).unwrap();
