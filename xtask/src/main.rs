@@ -1,10 +1,12 @@
-//! Project tasks: `cargo xtask setup | demo | test`.
+//! Project tasks: `cargo xtask setup | demo | fmu | test`.
 //!
 //! - `setup` installs what the project needs on a fresh machine: missing Debian packages (when
 //!   run as root), `.venv/` with the pinned Python peers of `tests/python/requirements.txt`, and
 //!   the `libmujoco.so` link that mujoco-rs builds against. Idempotent; a no-op when done.
 //! - `demo` runs the main job and prints its summary.
-//! - `test` runs every test: all crates' cargo tests (optimized) and the pytest suite.
+//! - `fmu` builds the FMU's shared library and packages `target/fmu/SlipwalkController.fmu`.
+//! - `test` runs every test: all crates' cargo tests (optimized), then packages the FMU and
+//!   runs the pytest suite (which co-simulates it).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -30,8 +32,9 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("setup") => setup(),
         Some("demo") => setup().and_then(|()| demo(&args[1..])),
+        Some("fmu") => fmu().map(drop),
         Some("test") => setup().and_then(|()| test(&args[1..])),
-        _ => Err("usage: cargo xtask <setup | demo | test>".into()),
+        _ => Err("usage: cargo xtask <setup | demo | fmu | test>".into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -188,9 +191,31 @@ fn demo(args: &[String]) -> Result {
         .args(args))
 }
 
+/// Where the packaged FMU goes, relative to the workspace root.
+const FMU_PATH: &str = "target/fmu/SlipwalkController.fmu";
+
+/// The target directory cargo uses (CARGO_TARGET_DIR or `target/`).
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(|d| root().join(d))
+        .unwrap_or_else(|| root().join("target"))
+}
+
+/// Builds the FMU's cdylib and packager (release) and writes the `.fmu`.
+fn fmu() -> Result<PathBuf> {
+    run(cargo().args(["build", "--release", "--quiet", "-p", "slipwalk-fmu"]))?;
+    let release = target_dir().join("release");
+    let fmu = root().join(FMU_PATH);
+    run(Command::new(release.join("slipwalk-fmu-package"))
+        .arg(release.join("libslipwalk_fmu.so"))
+        .arg(&fmu))?;
+    Ok(fmu)
+}
+
 fn test(args: &[String]) -> Result {
     run(cargo()
         .args(["test", "--workspace", "--release"])
         .args(args))?;
+    fmu()?;
     run(Command::new(root().join(".venv/bin/python")).args(["-m", "pytest", "-q", "tests/python"]))
 }

@@ -1,0 +1,426 @@
+//! One FMU instance without the C ABI: the variables, the state machine's transitions and the
+//! 2 ms ticks of [`slipwalk::Controller`] inside a communication step of any length.
+//!
+//! Ticks fall at `start + n · 2 ms`; `doStep(t, h)` runs every tick in `[t, t + h)` with the
+//! inputs set before it (sample and hold, as the robot's 500 Hz loop) and carries the rest of
+//! the step to the next call. The outputs are those of the last tick run.
+//!
+//! Non-finite inputs and parameters are refused by `fmi2SetReal` (`fmi2Error`, the previous
+//! values stay), so the core never sees them.
+
+use slipwalk::{Config, ConfigError, Controller, Sensors};
+use std::fmt;
+
+use crate::state_machine::State;
+use crate::variables::{Inputs, Kind, Outputs, Parameters, Slot, VARIABLES, Variable};
+
+/// The controller period (paper §1) and DefaultExperiment stepSize.
+pub const CONTROL_PERIOD: f64 = 0.002;
+/// A communication point may differ from the slave's time by this much (s).
+const TIME_TOLERANCE: f64 = 1e-9;
+
+/// Why a call failed; its `Display` is the logged message.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FmuError {
+    UnknownReference {
+        vr: u32,
+        kind: Kind,
+    },
+    /// The variable cannot be set in this state (fixed parameters after initialization,
+    /// outputs ever).
+    NotSettable {
+        name: &'static str,
+        state: State,
+    },
+    NonFinite {
+        name: &'static str,
+        value: f64,
+    },
+    Config(ConfigError),
+    Experiment(String),
+    CommunicationPoint {
+        expected: f64,
+        got: f64,
+    },
+    StepSize(f64),
+    /// A (deserialized) FMUstate that cannot be restored.
+    BadState(String),
+}
+
+impl fmt::Display for FmuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::UnknownReference { vr, kind } => {
+                write!(f, "no {kind:?} variable has value reference {vr}")
+            }
+            Self::NotSettable { name, state } => {
+                write!(f, "variable {name} cannot be set in state {state:?}")
+            }
+            Self::NonFinite { name, value } => {
+                write!(f, "{name} = {value} refused: values must be finite")
+            }
+            Self::Config(e) => write!(f, "parameters rejected: {e}"),
+            Self::Experiment(m) => f.write_str(m),
+            Self::CommunicationPoint { expected, got } => write!(
+                f,
+                "currentCommunicationPoint {got} s differs from the slave's time {expected} s"
+            ),
+            Self::StepSize(h) => write!(f, "communicationStepSize {h} must be > 0 and finite"),
+            Self::BadState(m) => write!(f, "invalid FMU state: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for FmuError {}
+
+/// Everything of an instance but the controller: what an FMUstate copies. The controller's
+/// state is reproduced by replaying `history` (the core has no snapshot of its own).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    pub state: State,
+    pub parameters: Parameters,
+    pub inputs: Inputs,
+    pub outputs: Outputs,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub time: f64,
+    /// Whether `fmi2ExitInitializationMode` built the controller.
+    pub initialized: bool,
+    /// The sensors of every tick run since initialization.
+    pub history: Vec<Sensors>,
+}
+
+impl Default for Record {
+    fn default() -> Self {
+        Self {
+            state: State::Instantiated,
+            parameters: Parameters::default(),
+            inputs: Inputs::default(),
+            outputs: Outputs::default(),
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            initialized: false,
+            history: Vec::new(),
+        }
+    }
+}
+
+/// An instance.
+#[derive(Default)]
+pub struct Slave {
+    record: Record,
+    controller: Option<Controller>,
+}
+
+fn variable(vr: u32, kind: Kind) -> Result<&'static Variable, FmuError> {
+    VARIABLES
+        .get(vr as usize)
+        .filter(|v| v.slot.kind() == kind)
+        .ok_or(FmuError::UnknownReference { vr, kind })
+}
+
+impl Slave {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    pub fn state(&self) -> State {
+        self.record.state
+    }
+
+    /// The slave's time (s): the end of the last communication step.
+    pub fn time(&self) -> f64 {
+        self.record.time
+    }
+
+    pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), FmuError> {
+        if !start.is_finite() {
+            return Err(FmuError::Experiment(format!(
+                "startTime {start} is not finite"
+            )));
+        }
+        if let Some(stop) = stop.filter(|&s| !(s >= start) || !s.is_finite()) {
+            return Err(FmuError::Experiment(format!(
+                "stopTime {stop} must be finite and >= startTime {start}"
+            )));
+        }
+        self.record.start_time = start;
+        self.record.stop_time = stop;
+        self.record.time = start;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) {
+        self.record.state = State::InitializationMode;
+    }
+
+    /// The controller is built here from the parameters; on an invalid value the slave stays
+    /// in initialization mode so the master can correct it.
+    pub fn exit_initialization_mode(&mut self) -> Result<(), FmuError> {
+        let r = &mut self.record;
+        let controller =
+            Controller::new(r.parameters.apply(Config::paper())).map_err(FmuError::Config)?;
+        self.controller = Some(controller);
+        r.initialized = true;
+        r.time = r.start_time;
+        r.history.clear();
+        // A run of known length does not allocate while it steps.
+        if let Some(stop) = r.stop_time {
+            let ticks = ((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize + 1;
+            r.history.reserve(ticks.min(1 << 24));
+        }
+        r.state = State::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) {
+        self.record.state = State::Terminated;
+    }
+
+    /// The state after `fmi2Instantiate`: default values, no controller.
+    pub fn reset(&mut self) {
+        *self = Self::new();
+    }
+
+    pub fn get_real(&self, vr: u32) -> Result<f64, FmuError> {
+        let r = &self.record;
+        Ok(match variable(vr, Kind::Real)?.slot {
+            Slot::Parameter(i) => r.parameters.values[i],
+            Slot::RealInput(i) => r.inputs.real[i],
+            Slot::RealOutput(i) => r.outputs.real[i],
+            _ => unreachable!("variable() checked the kind"),
+        })
+    }
+
+    pub fn get_integer(&self, vr: u32) -> Result<i32, FmuError> {
+        variable(vr, Kind::Integer)?;
+        Ok(self.record.outputs.status)
+    }
+
+    pub fn get_boolean(&self, vr: u32) -> Result<bool, FmuError> {
+        match variable(vr, Kind::Boolean)?.slot {
+            Slot::BooleanInput(i) => Ok(self.record.inputs.contact[i]),
+            _ => unreachable!("variable() checked the kind"),
+        }
+    }
+
+    /// Whether `v` may be set now: parameters before initialization ends, inputs until
+    /// termination.
+    fn settable(&self, v: &'static Variable) -> Result<(), FmuError> {
+        let state = self.record.state;
+        let ok = match v.slot {
+            Slot::Parameter(_) => matches!(state, State::Instantiated | State::InitializationMode),
+            Slot::RealInput(_) | Slot::BooleanInput(_) => true,
+            Slot::RealOutput(_) | Slot::Status => false,
+        };
+        if ok {
+            Ok(())
+        } else {
+            Err(FmuError::NotSettable {
+                name: v.name,
+                state,
+            })
+        }
+    }
+
+    /// Sets all or, on the first refused value, none.
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = variable(vr, Kind::Real)?;
+            self.settable(v)?;
+            if !value.is_finite() {
+                return Err(FmuError::NonFinite {
+                    name: v.name,
+                    value,
+                });
+            }
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            match VARIABLES[vr as usize].slot {
+                Slot::Parameter(i) => self.record.parameters.values[i] = value,
+                Slot::RealInput(i) => self.record.inputs.real[i] = value,
+                _ => unreachable!("settable() admits only parameters and inputs"),
+            }
+        }
+        Ok(())
+    }
+
+    /// No Integer variable can be set: validates the references and refuses.
+    pub fn set_integers(&mut self, vrs: &[u32]) -> Result<(), FmuError> {
+        for &vr in vrs {
+            self.settable(variable(vr, Kind::Integer)?)?;
+        }
+        Ok(())
+    }
+
+    /// Sets all or none; a value is true when non-zero (fmi2Boolean).
+    pub fn set_booleans(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmuError> {
+        for &vr in vrs {
+            self.settable(variable(vr, Kind::Boolean)?)?;
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if let Slot::BooleanInput(i) = VARIABLES[vr as usize].slot {
+                self.record.inputs.contact[i] = value != 0;
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the ticks in `[t, t + h)`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmuError> {
+        let r = &self.record;
+        if !(t.is_finite() && (t - r.time).abs() <= TIME_TOLERANCE) {
+            return Err(FmuError::CommunicationPoint {
+                expected: r.time,
+                got: t,
+            });
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(FmuError::StepSize(h));
+        }
+        let end = t + h;
+        while self.next_tick_time() < end - TIME_TOLERANCE {
+            self.tick();
+        }
+        self.record.time = end;
+        Ok(())
+    }
+
+    fn next_tick_time(&self) -> f64 {
+        self.record.start_time + self.record.history.len() as f64 * CONTROL_PERIOD
+    }
+
+    fn tick(&mut self) {
+        let sensors = self.record.inputs.sensors(self.next_tick_time());
+        self.record.history.push(sensors);
+        if let Some(c) = self.controller.as_mut() {
+            self.record.outputs = Outputs::from_actuation(&c.step(&sensors));
+        }
+    }
+
+    /// A copy of the instance's state (fmi2GetFMUstate).
+    pub fn snapshot(&self) -> Record {
+        self.record.clone()
+    }
+
+    /// Back to `record` (fmi2SetFMUstate): a fresh controller replays its ticks.
+    pub fn restore(&mut self, record: &Record) -> Result<(), FmuError> {
+        let controller = if record.initialized {
+            let mut c = Controller::new(record.parameters.apply(Config::paper()))
+                .map_err(|e| FmuError::BadState(e.to_string()))?;
+            for s in &record.history {
+                c.step(s);
+            }
+            Some(c)
+        } else {
+            None
+        };
+        self.controller = controller;
+        self.record.clone_from(record);
+        Ok(())
+    }
+
+    /// The last tick's outputs.
+    pub fn outputs(&self) -> &Outputs {
+        &self.record.outputs
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn running() -> Slave {
+        let mut s = Slave::new();
+        s.setup_experiment(0.0, None).unwrap();
+        s.enter_initialization_mode();
+        s.exit_initialization_mode().unwrap();
+        s
+    }
+
+    #[test]
+    fn a_step_runs_the_ticks_that_fall_in_it_and_carries_the_rest() {
+        let mut s = running();
+        s.do_step(0.0, 0.003).unwrap(); // ticks at 0 and 2 ms
+        assert_eq!(s.record.history.len(), 2);
+        s.do_step(0.003, 0.003).unwrap(); // tick at 4 ms
+        assert_eq!(s.record.history.len(), 3);
+        s.do_step(0.006, 0.0005).unwrap(); // 6 ms
+        s.do_step(0.0065, 0.0005).unwrap(); // none
+        assert_eq!(s.record.history.len(), 4);
+        let times: Vec<f64> = s.record.history.iter().map(|x| x.time).collect();
+        assert_eq!(times, [0.0, 0.002, 0.004, 0.006]);
+        for _ in 0..1000 {
+            let t = s.time();
+            s.do_step(t, CONTROL_PERIOD).unwrap();
+        }
+        assert_eq!(s.record.history.len(), 1004);
+    }
+
+    #[test]
+    fn bad_communication_points_and_steps_are_refused() {
+        let mut s = running();
+        assert!(matches!(
+            s.do_step(0.1, 0.002),
+            Err(FmuError::CommunicationPoint { .. })
+        ));
+        for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(
+                s.do_step(0.0, h)
+                    .map_err(|e| matches!(e, FmuError::StepSize(_))),
+                Err(true)
+            );
+        }
+        assert!(s.record.history.is_empty());
+    }
+
+    #[test]
+    fn non_finite_values_are_refused_atomically() {
+        let mut s = running();
+        let err = s.set_reals(&[15, 16], &[0.1, f64::NAN]).unwrap_err();
+        assert!(matches!(
+            err,
+            FmuError::NonFinite {
+                name: "knee_r_angle",
+                ..
+            }
+        ));
+        assert_eq!(s.get_real(15).unwrap(), 0.0);
+        assert!(s.set_reals(&[15], &[f64::NEG_INFINITY]).is_err());
+    }
+
+    #[test]
+    fn fixed_parameters_are_refused_after_initialization() {
+        let mut s = Slave::new();
+        s.set_reals(&[0], &[0.2]).unwrap();
+        s.enter_initialization_mode();
+        s.set_reals(&[0], &[0.25]).unwrap();
+        s.exit_initialization_mode().unwrap();
+        assert!(matches!(
+            s.set_reals(&[0], &[0.3]),
+            Err(FmuError::NotSettable { .. })
+        ));
+        assert_eq!(s.get_real(0).unwrap(), 0.25);
+        assert!(matches!(
+            s.set_reals(&[29], &[1.0]),
+            Err(FmuError::NotSettable { .. })
+        ));
+        assert!(matches!(
+            s.get_real(27),
+            Err(FmuError::UnknownReference { .. })
+        ));
+    }
+
+    #[test]
+    fn an_invalid_parameter_keeps_the_slave_in_initialization_mode() {
+        let mut s = Slave::new();
+        s.set_reals(&[1], &[5.0]).unwrap(); // CoM height 5 m
+        s.enter_initialization_mode();
+        assert!(matches!(
+            s.exit_initialization_mode(),
+            Err(FmuError::Config(_))
+        ));
+        assert_eq!(s.state(), State::InitializationMode);
+    }
+}
