@@ -216,6 +216,16 @@ fn test(args: &[String]) -> Result {
     run(cargo()
         .args(["test", "--workspace", "--release"])
         .args(args))?;
+    // pytest co-simulates the packaged FMU and compares it with the `slipwalk` binary.
     fmu()?;
+    run(cargo().args([
+        "build",
+        "--release",
+        "--quiet",
+        "-p",
+        "slipwalk-sim",
+        "--bin",
+        "slipwalk",
+    ]))?;
     run(Command::new(root().join(".venv/bin/python")).args(["-m", "pytest", "-q", "tests/python"]))
 }
