@@ -148,13 +148,16 @@ pub unsafe extern "C" fn fmi2Instantiate(
         };
         callbacks.logger.map_or(std::ptr::null_mut(), |_| {
             let fail = |message: &str| {
-                log_with(
-                    &callbacks,
-                    instance_name,
-                    Fmi2Status::Error,
-                    "logStatusError",
-                    &format!("fmi2Instantiate: {message}"),
-                );
+                // SAFETY: the master's instance name, NULL or a C string.
+                unsafe {
+                    log_with(
+                        &callbacks,
+                        instance_name,
+                        Fmi2Status::Error,
+                        "logStatusError",
+                        &format!("fmi2Instantiate: {message}"),
+                    )
+                };
                 std::ptr::null_mut()
             };
             // SAFETY: NUL-terminated strings from the master, or NULL.

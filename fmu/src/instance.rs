@@ -71,13 +71,16 @@ impl Instance {
 
     /// Sends `message` to the master's logger.
     pub fn log(&self, status: Fmi2Status, category: &str, message: &str) {
-        log_with(
-            &self.callbacks,
-            self.name.as_ptr(),
-            status,
-            category,
-            message,
-        );
+        // SAFETY: the instance's own name.
+        unsafe {
+            log_with(
+                &self.callbacks,
+                self.name.as_ptr(),
+                status,
+                category,
+                message,
+            )
+        };
     }
 
     /// An event, logged only with loggingOn.
@@ -95,7 +98,10 @@ impl Drop for Instance {
 }
 
 /// Calls the logger of `callbacks` with `message` as a literal.
-pub fn log_with(
+///
+/// # Safety
+/// `name` is NULL or a NUL-terminated string that outlives the call.
+pub unsafe fn log_with(
     callbacks: &Fmi2CallbackFunctions,
     name: *const c_char,
     status: Fmi2Status,

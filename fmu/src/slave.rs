@@ -140,7 +140,7 @@ impl Slave {
                 "startTime {start} is not finite"
             )));
         }
-        if let Some(stop) = stop.filter(|&s| !(s >= start) || !s.is_finite()) {
+        if let Some(stop) = stop.filter(|&s| !s.is_finite() || s < start) {
             return Err(FmuError::Experiment(format!(
                 "stopTime {stop} must be finite and >= startTime {start}"
             )));

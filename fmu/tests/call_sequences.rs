@@ -91,7 +91,7 @@ fn random_call(
             }
             (fmi2ExitInitializationMode(c), want, "exit")
         }
-        3 | 4 | 5 => {
+        3..=5 => {
             let h = [0.002, 0.0007, 0.005][rng.below(3) as usize];
             let want = expect(m.mode == Stepping);
             let got = fmi2DoStep(c, m.time, h, 1);
