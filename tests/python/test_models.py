@@ -18,6 +18,8 @@ SCENES = {
     "scenes/large/flat.xml": "biped_large.xml",
     "scenes/large/push.xml": "biped_large.xml",
     "scenes/large/course.xml": "biped_large.xml",
+    "plant/flat.xml": "biped.xml",
+    "plant/course.xml": "biped.xml",
 }
 ALL = {**{r: r for r in ROBOTS}, **SCENES}
 JOINTS = [
@@ -50,7 +52,11 @@ def load(rel):
 
 
 def test_every_scene_file_is_listed():
-    on_disk = {str(p.relative_to(MODELS)) for p in (MODELS / "scenes").rglob("*.xml")}
+    on_disk = {
+        str(p.relative_to(MODELS))
+        for folder in ("scenes", "plant")
+        for p in (MODELS / folder).rglob("*.xml")
+    }
     assert on_disk == set(SCENES)
 
 
