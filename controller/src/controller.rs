@@ -46,7 +46,9 @@ pub struct Actuation {
     pub diagnostics: Diagnostics,
 }
 
-/// The walking controller of the paper.
+/// The walking controller of the paper. `Clone` copies its whole state (for a host's
+/// step-back or state copy: FMI's FMUstate, MuJoCo's mj_copyData).
+#[derive(Debug, Clone)]
 pub struct Controller {
     config: Config,
     model: RobotModel,

@@ -119,6 +119,7 @@ impl fmt::Display for WbcError {
 
 impl std::error::Error for WbcError {}
 
+#[derive(Debug, Clone)]
 struct Tasks {
     contact: TaskId,
     com_z: TaskId,
@@ -129,6 +130,7 @@ struct Tasks {
 }
 
 /// The whole-body controller; all memory is allocated in [`Wbc::new`].
+#[derive(Debug, Clone)]
 pub struct Wbc {
     params: WbcParams,
     problem: HqpProblem,

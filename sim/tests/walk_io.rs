@@ -52,7 +52,8 @@ impl Walker for Limp {
 /// Joint-space PD to the stand keyframe (a fixture for I/O tests; it does not balance).
 struct HoldStand;
 
-const STAND: [f64; 4] = [-0.291327, 0.491861, -0.291327, 0.491861];
+/// The joint angles of the `walk_start` keyframe (models/biped.xml), where runs start.
+const STAND: [f64; 4] = [-0.512045, 0.764686, -0.25264, 0.764686];
 
 impl Walker for HoldStand {
     fn step(&mut self, s: &Sensors) -> Actuation {

@@ -213,8 +213,16 @@ fn fmu() -> Result<PathBuf> {
 }
 
 fn test(args: &[String]) -> Result {
-    // The Rust tests of the plugin path and pytest load target/release/libslipwalk_mujoco.so.
-    run(cargo().args(["build", "--release", "-p", "slipwalk-mujoco"]))?;
+    // Tests load the adapters' shared libraries (libslipwalk_mujoco.so, libslipwalk_fmu.so),
+    // which `cargo test` does not link.
+    run(cargo().args([
+        "build",
+        "--release",
+        "-p",
+        "slipwalk-mujoco",
+        "-p",
+        "slipwalk-fmu",
+    ]))?;
     run(cargo()
         .args(["test", "--workspace", "--release", "--no-fail-fast"])
         .args(args))?;

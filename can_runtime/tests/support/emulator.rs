@@ -15,12 +15,12 @@ use slipwalk_can::emcy::Emergency;
 use slipwalk_can::nmt::NodeState;
 use slipwalk_can::pdo::{Command, Feedback, RPDO1_MAP, TPDO1_MAP};
 use slipwalk_can::scaling::JointScaling;
-use slipwalk_sim::walk;
 use slipwalk_can::sdo::{Request, Response, abort};
 use slipwalk_can::sensor_frames::ImuReading;
 use slipwalk_sim::actuator_map::ActuatorMap;
 use slipwalk_sim::name_binding;
 use slipwalk_sim::sensor_map::{self, SensorMap};
+use slipwalk_sim::walk;
 use socketcan::{CanFrame, EmbeddedFrame};
 
 const PHYSICS_DT_NS: u64 = 500_000;

@@ -50,8 +50,6 @@ pub enum HqpError {
     EmptyTask(String),
     /// NaN or infinity in the named input (`d` may be `+∞` for an unused row).
     NonFinite(&'static str),
-    /// A level's QP failed.
-    Qp { level: usize, error: QpError },
 }
 
 impl fmt::Display for HqpError {
@@ -64,7 +62,6 @@ impl fmt::Display for HqpError {
             } => write!(f, "HQP {what}: expected {expected}, got {got}"),
             HqpError::EmptyTask(name) => write!(f, "HQP task `{name}` has no rows"),
             HqpError::NonFinite(what) => write!(f, "HQP {what} contain NaN or infinity"),
-            HqpError::Qp { level, error } => write!(f, "HQP level {level}: {error}"),
         }
     }
 }

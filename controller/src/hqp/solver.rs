@@ -10,7 +10,7 @@ use super::active_set::{ActiveSetQp, ActiveSetSettings};
 use super::clarabel_qp::ClarabelQp;
 use super::dense::{apply_qt, form_q, householder_qr, matmul};
 use super::formulation::HqpProblem;
-use super::qp::{LsQp, QpBackend, QpSolver};
+use super::qp::{LsQp, QpBackend, QpError, QpSolver, QpStats};
 
 /// Numerical settings of the hierarchy.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -41,7 +41,7 @@ impl Default for HqpSettings {
 }
 
 /// What one level reports.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct LevelReport {
     /// The level's priority.
     pub priority: u32,
@@ -69,6 +69,8 @@ pub struct LevelReport {
     pub rank_deficient: bool,
     /// The level had no freedom left (`null_dim_in == 0`); its task was not acted on.
     pub null_space_exhausted: bool,
+    /// The level's QP failed (numerically); the level kept the solution of the levels above.
+    pub failed: Option<QpError>,
     /// Wall-clock time of the level.
     pub time: Duration,
 }
@@ -121,11 +123,28 @@ struct Workspace {
 
 const NONE: usize = usize::MAX;
 
+/// The per-level solver in use (an enum rather than a trait object, so the solver is `Clone`).
+#[derive(Debug, Clone)]
+enum Backend {
+    ActiveSet(ActiveSetQp),
+    Clarabel(ClarabelQp),
+}
+
+impl Backend {
+    fn solver(&mut self) -> &mut dyn QpSolver {
+        match self {
+            Backend::ActiveSet(s) => s,
+            Backend::Clarabel(s) => s,
+        }
+    }
+}
+
 /// The hierarchical QP solver, built for one [`HqpProblem`]'s shape.
+#[derive(Debug, Clone)]
 pub struct HqpSolver {
     settings: HqpSettings,
     backend_kind: QpBackend,
-    backend: Box<dyn QpSolver>,
+    backend: Backend,
     vars: usize,
     ineqs: usize,
     task_count: usize,
@@ -165,9 +184,11 @@ impl HqpSolver {
             .collect();
         let pmax = levels.iter().map(|l| l.rows).max().unwrap_or(0);
         let (nvmax, ncmax) = (n + m, 2 * m);
-        let backend_box: Box<dyn QpSolver> = match backend {
-            QpBackend::ActiveSet => Box::new(ActiveSetQp::new(nvmax, ncmax, settings.active_set)),
-            QpBackend::Clarabel => Box::new(ClarabelQp::default()),
+        let backend_box = match backend {
+            QpBackend::ActiveSet => {
+                Backend::ActiveSet(ActiveSetQp::new(nvmax, ncmax, settings.active_set))
+            }
+            QpBackend::Clarabel => Backend::Clarabel(ClarabelQp::default()),
         };
         let ws = Workspace {
             z: DMatrix::zeros(n, n),
@@ -467,10 +488,24 @@ impl HqpSolver {
                     n: ws.qp_n.view((0, 0), (nc, nv)),
                     s: ws.qp_s.rows(0, nc),
                 };
-                let stats = self
-                    .backend
-                    .solve(&qp, &mut ws.active, ws.y.rows_mut(0, nv))
-                    .map_err(|error| HqpError::Qp { level: li, error })?;
+                // u = 0 (X_{i−1}*) is feasible for every level, so a backend failure — in
+                // exact arithmetic impossible, in floating point seen near kinematic
+                // singularities — leaves the level at X_{i−1}* and flags it, instead of
+                // failing the whole tick.
+                let stats =
+                    match self
+                        .backend
+                        .solver()
+                        .solve(&qp, &mut ws.active, ws.y.rows_mut(0, nv))
+                    {
+                        Ok(stats) => stats,
+                        Err(error) => {
+                            report.failed = Some(error);
+                            ws.y.fill(0.0);
+                            ws.active.clear();
+                            QpStats::default()
+                        }
+                    };
                 let warm = &mut self.warm[li];
                 warm.clear();
                 warm.extend(ws.active.iter().map(|&a| ws.ids[a]));

@@ -1,0 +1,78 @@
+//! Whole controller ticks allocate nothing (DESIGN.md: "A tick must not allocate"): 3 s of
+//! walking on models/scenes/flat.xml in MuJoCo — standing, the start-up push, touchdowns with
+//! their Eq. 7 optimizations, swing — with allocations counted on the test's own thread and
+//! only inside `Controller::step`.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use mujoco_rs::prelude::*;
+use slipwalk::{Config, Controller};
+use slipwalk_sim::actuator_map::ActuatorMap;
+use slipwalk_sim::scene;
+use slipwalk_sim::sensor_map::{self, SensorMap};
+use slipwalk_sim::walk::{self, Driver};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCATIONS.with(|a| a.set(a.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn walking_ticks_do_not_allocate() {
+    let path = scene::resolve("flat").unwrap().path;
+    let model = walk::load_model(&path, Driver::InProcess).unwrap();
+    let sensors = SensorMap::new(&model).unwrap();
+    let actuators = ActuatorMap::new(&model).unwrap();
+    let threshold = sensor_map::contact_threshold(&model);
+    let key = model
+        .name_to_id(MjtObjBase::mjOBJ_KEY, "walk_start")
+        .unwrap();
+    let mut data = model.make_data();
+    data.reset_keyframe(key).unwrap();
+    let mut controller = Controller::new(Config::paper()).unwrap();
+    let substeps = (0.002 / model.opt().timestep).round() as usize;
+    let (mut inside, mut touchdowns) = (0, 0);
+    for _ in 0..1500 {
+        data.forward();
+        let s = sensors.read(&data).sensors(threshold);
+        let before = allocations();
+        let out = controller.step(&s);
+        inside += allocations() - before;
+        touchdowns += u32::from(out.diagnostics.touchdown.is_some());
+        actuators.write(&mut data, &out.torque);
+        for _ in 0..substeps {
+            data.step();
+        }
+    }
+    let probe = std::hint::black_box(vec![1u8; 8]);
+    assert!(allocations() > 0 && probe.len() == 8, "the counter counts");
+    assert!(touchdowns >= 5, "only {touchdowns} touchdowns in 3 s");
+    assert_eq!(inside, 0, "allocations inside Controller::step");
+}
