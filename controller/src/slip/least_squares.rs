@@ -30,6 +30,10 @@ pub struct LmSettings {
     pub step_tolerance: f64,
     /// Stop when the projected gradient's largest entry is below this.
     pub gradient_tolerance: f64,
+    /// Stop when a step accepted at the iteration's first λ (the model was trusted, not
+    /// shrunk by rejections) lowered the cost by less than this fraction of it: the minimum
+    /// (on a bound or with a non-zero residual) is reached to about that precision. 0: off.
+    pub cost_tolerance: f64,
     /// Initial λ relative to the largest diagonal entry of `JᵀJ`.
     pub initial_lambda: f64,
 }
@@ -41,6 +45,7 @@ impl Default for LmSettings {
             residual_tolerance: 1e-6,
             step_tolerance: 1e-10,
             gradient_tolerance: 1e-12,
+            cost_tolerance: 0.0,
             initial_lambda: 1e-3,
         }
     }
@@ -52,6 +57,8 @@ pub enum Termination {
     ResidualSmall,
     StepSmall,
     GradientSmall,
+    /// A full (first-λ) step gained less than `cost_tolerance` of the cost.
+    CostStalled,
     /// λ grew without finding a decrease: a local minimum (or a wall of failed evaluations).
     NoProgress,
     IterationLimit,
@@ -69,6 +76,64 @@ pub struct LmOutcome<const N: usize, const M: usize> {
 }
 
 const LAMBDA_MAX: f64 = 1e16;
+
+/// The Marquardt step: the minimizer of the damped model `gᵀδ + ½δᵀ(H + λ·diag)δ` over the
+/// `free` variables (`H`, `g` already zero for the others), kept inside the box. A free
+/// variable at a bound that `δ` pushes outward is frozen; one that `δ` carries across a bound
+/// is fixed at that bound; the model is then minimized again over the rest (at most `N`
+/// times). So every component is optimal for the step that is actually taken, instead of a
+/// projection cutting a component the others were computed to rely on. `None` if the damped
+/// system is not positive definite.
+fn damped_step<const N: usize>(
+    h: &SMatrix<f64, N, N>,
+    g: &SVector<f64, N>,
+    diag: &SVector<f64, N>,
+    lambda: f64,
+    mut free: [bool; N],
+    (x, lower, upper): (&SVector<f64, N>, &SVector<f64, N>, &SVector<f64, N>),
+) -> Option<SVector<f64, N>> {
+    let mut damped = *h;
+    for i in 0..N {
+        damped[(i, i)] += lambda * diag[i];
+    }
+    // Displacement of the variables that are not free (0: frozen where they are).
+    let mut fixed = SVector::<f64, N>::zeros();
+    loop {
+        let mut a = damped;
+        let mut rhs = g + damped * fixed;
+        for i in 0..N {
+            if !free[i] {
+                rhs[i] = 0.0;
+                for k in 0..N {
+                    a[(i, k)] = 0.0;
+                    a[(k, i)] = 0.0;
+                }
+                a[(i, i)] = 1.0;
+            }
+        }
+        let delta = -Cholesky::new(a)?.solve(&rhs) + fixed;
+        let mut changed = false;
+        for i in 0..N {
+            if !free[i] {
+                continue;
+            }
+            let outward =
+                (x[i] <= lower[i] && delta[i] < 0.0) || (x[i] >= upper[i] && delta[i] > 0.0);
+            let moved = x[i] + delta[i];
+            if outward {
+                free[i] = false;
+                changed = true;
+            } else if moved < lower[i] || moved > upper[i] {
+                free[i] = false;
+                fixed[i] = moved.clamp(lower[i], upper[i]) - x[i];
+                changed = true;
+            }
+        }
+        if !changed {
+            return Some(delta);
+        }
+    }
+}
 
 /// Minimize `½‖r(x)‖²` on the box from `x0` (projected onto it first). Fails only if `r`
 /// cannot be evaluated at the projected `x0`.
@@ -132,19 +197,15 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
                 Termination::GradientSmall,
             ));
         }
+        let cost = 0.5 * r.norm_squared();
         let diag = h.diagonal().map(|d| d.max(1e-12));
         if lambda < 0.0 {
-            lambda = settings.initial_lambda * diag.max();
+            lambda = settings.initial_lambda;
         }
-        let cost = 0.5 * r.norm_squared();
+        let mut first_try = true;
+        let mut stalled = false;
         loop {
-            let mut a = h;
-            for i in 0..N {
-                if free[i] {
-                    a[(i, i)] += lambda * diag[i];
-                }
-            }
-            let Some(chol) = Cholesky::new(a) else {
+            let Some(delta) = damped_step(&h, &g, &diag, lambda, free, (&x, lower, upper)) else {
                 lambda *= nu;
                 nu *= 2.0;
                 if lambda > LAMBDA_MAX {
@@ -159,7 +220,7 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
                 }
                 continue;
             };
-            let trial = project(&(x - chol.solve(&g)));
+            let trial = project(&(x + delta));
             let step = trial - x;
             let small = step
                 .iter()
@@ -187,17 +248,29 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
                         -1.0
                     };
                     if rho > 0.0 {
+                        stalled = first_try && actual < settings.cost_tolerance * cost;
                         (x, r, j) = (trial, rt, jt);
                     }
                     rho
                 }
                 Err(_) => -1.0,
             };
+            if stalled {
+                return Ok(done(
+                    x,
+                    r,
+                    j,
+                    iteration + 1,
+                    evaluations,
+                    Termination::CostStalled,
+                ));
+            }
             if rho > 0.0 {
                 lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
                 nu = 2.0;
                 break;
             }
+            first_try = false;
             lambda *= nu;
             nu *= 2.0;
             if lambda > LAMBDA_MAX {

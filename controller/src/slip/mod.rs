@@ -19,7 +19,7 @@ pub mod touchdown;
 
 pub use reference::{ComReference, ComSample};
 pub use return_map::{
-    MapError, MapJacobian, StepContext, StepPrediction, TouchdownState, return_map,
+    MapError, MapJacobian, StepContext, StepPrediction, TouchdownState, predict, return_map,
 };
 pub use stance::{SpringParams, StanceHalf, StanceState};
 pub use stiffness::{

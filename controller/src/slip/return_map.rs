@@ -219,8 +219,88 @@ fn crossing_jacobian(
     j
 }
 
-/// `f(X^n, u)` and its Jacobian in `u` (forward sensitivities through RK4; about four times
-/// the cost of the map alone). `desired` is `X_d^{n+1}` (see [`begin_step`]).
+/// The stance integrated tick by tick until the virtual touchdown: `advance` steps the state
+/// and its companion `C` (the sensitivity, or nothing), `leg_gradient` gives the companion
+/// of the leg length `l` at a new longest leg, `finish` gets the touchdown event, the two
+/// ticks around the crossing and the longest leg with its companion.
+#[inline(always)]
+fn integrate<C: Copy, L: Copy, R>(
+    params: &SlipParams,
+    (x, ctx, desired): (&TouchdownState, &StepContext, &TouchdownState),
+    (companion, leg_companion): (C, L),
+    advance: impl Fn(&StanceState, &C, (f64, f64, f64)) -> (StanceState, C),
+    finite: impl Fn(&StanceState, &C) -> bool,
+    leg_gradient: impl Fn(&StanceState, &C, f64) -> L,
+    finish: impl FnOnce(&TouchdownEvent, [(f64, StanceState, C); 2], (f64, L)) -> R,
+) -> Result<R, MapError> {
+    let (s0, event) = begin_step(params, x, ctx, desired)?;
+    let mut longest = (stance::leg_length(&s0), leg_companion);
+    if longest.0 <= 0.0 {
+        return Err(MapError::BadState);
+    }
+    let dt = params.dt;
+    let ticks = (params.max_step_duration / dt).ceil() as usize;
+    let (mut s, mut c, mut t) = (s0, companion, 0.0);
+    let mut e = event.height(&s0, 0.0);
+    for i in 0..ticks {
+        let (s1, c1) = advance(&s, &c, (t, dt, event.midstance));
+        let t1 = (i + 1) as f64 * dt;
+        if !finite(&s1, &c1) {
+            return Err(MapError::Diverged { time: t1 });
+        }
+        let l1 = stance::leg_length(&s1);
+        if l1 > longest.0 {
+            longest = (l1, leg_gradient(&s1, &c1, l1));
+        }
+        // The event is armed from midstance on: its height is needed only from there.
+        if event.armed(t1) {
+            let e1 = event.height(&s1, t1);
+            if event.crosses(t, e, e1) {
+                return Ok(finish(&event, [(t, s, c), (t1, s1, c1)], longest));
+            }
+            e = e1;
+        }
+        (s, c, t) = (s1, c1, t1);
+    }
+    Err(MapError::NoTouchdown {
+        duration: params.max_step_duration,
+    })
+}
+
+fn all_finite<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool {
+    values.into_iter().all(|v| v.is_finite())
+}
+
+/// `f(X^n, u)` alone: [`return_map`]'s prediction bit for bit, at about half the cost.
+pub fn predict(
+    params: &SlipParams,
+    x: &TouchdownState,
+    ctx: &StepContext,
+    u: &SpringParams,
+    desired: &TouchdownState,
+) -> Result<StepPrediction, MapError> {
+    let (k, b) = StanceHalf::Second.spring(u);
+    integrate(
+        params,
+        (x, ctx, desired),
+        ((), ()),
+        |s, (), step| (rk4::step(params, s, u, step), ()),
+        |s, ()| all_finite(s),
+        |_, (), _| (),
+        |event, [(t, s, ()), (t1, s1, ())], (l_max, ())| {
+            let node = |t, s: StanceState| Node {
+                t,
+                s,
+                ds: stance::derivative(params, &s, k, b),
+            };
+            let crossing = event.locate(&node(t, s), &node(t1, s1));
+            finish_step(params, event, &crossing, u, l_max)
+        },
+    )
+}
+
+/// `f(X^n, u)` and its Jacobian in `u` (forward sensitivities through RK4). `desired` is
+/// `X_d^{n+1}` (see [`begin_step`]).
 pub fn return_map(
     params: &SlipParams,
     x: &TouchdownState,
@@ -228,43 +308,22 @@ pub fn return_map(
     u: &SpringParams,
     desired: &TouchdownState,
 ) -> Result<(StepPrediction, MapJacobian), MapError> {
-    let (s0, event) = begin_step(params, x, ctx, desired)?;
-    let l0 = stance::leg_length(&s0);
-    if l0 <= 0.0 {
-        return Err(MapError::BadState);
-    }
-    let dt = params.dt;
-    let ticks = (params.max_step_duration / dt).ceil() as usize;
-    let (mut s, mut sens, mut t) = (s0, Sensitivity::zeros(), 0.0);
-    let (mut l_max, mut dl_max) = (l0, RowVector4::zeros());
-    let mut e = event.height(&s0, 0.0);
-    for i in 0..ticks {
-        let (s1, sens1) =
-            rk4::step_with_sensitivity(params, &s, &sens, u, (t, dt, event.midstance));
-        let t1 = (i + 1) as f64 * dt;
-        if !s1.iter().chain(sens1.iter()).all(|v| v.is_finite()) {
-            return Err(MapError::Diverged { time: t1 });
-        }
-        let l1 = stance::leg_length(&s1);
-        if l1 > l_max {
-            l_max = l1;
-            dl_max = (sens1.row(0) * s1[0] + sens1.row(1) * s1[1]) / l1;
-        }
-        let e1 = event.height(&s1, t1);
-        if event.crosses(t, e, e1) {
+    integrate(
+        params,
+        (x, ctx, desired),
+        (Sensitivity::zeros(), RowVector4::zeros()),
+        |s, sens, step| rk4::step_with_sensitivity(params, s, sens, u, step),
+        |s, sens| all_finite(s.iter().chain(sens.iter())),
+        |s, sens, l| (sens.row(0) * s[0] + sens.row(1) * s[1]) / l,
+        |event, [(t, s, sens), (t1, s1, sens1)], (l_max, dl_max)| {
             let a = tangent_node(params, t, s, sens, u);
             let b = tangent_node(params, t1, s1, sens1, u);
             let crossing = event.locate(&a.node, &b.node);
             let jacobian = MapJacobian {
-                touchdown: crossing_jacobian(&event, &a, &b, &crossing),
+                touchdown: crossing_jacobian(event, &a, &b, &crossing),
                 max_leg_length: dl_max,
             };
-            return Ok((finish_step(params, &event, &crossing, u, l_max), jacobian));
-        }
-        e = e1;
-        (s, sens, t) = (s1, sens1, t1);
-    }
-    Err(MapError::NoTouchdown {
-        duration: params.max_step_duration,
-    })
+            (finish_step(params, event, &crossing, u, l_max), jacobian)
+        },
+    )
 }

@@ -6,7 +6,7 @@
 //! that straddles midstance is split there, so RK4 never integrates across the jump of
 //! `(k, b)`.
 
-use nalgebra::{Matrix2x4, Matrix4};
+use nalgebra::{Matrix4, Matrix4x2, SMatrix};
 
 use super::stance::{self, SpringParams, StanceHalf, StanceState};
 use crate::params::SlipParams;
@@ -65,6 +65,52 @@ pub fn step(
     })
 }
 
+/// `(ṡ, Ṡ)` for a sensitivity to `C` parameters, `Ṡ = ∂f/∂s · S + ∂f/∂(k, b)` with
+/// `(k, b)` the parameters in columns `(ik, ib)` of `S`.
+#[inline(always)]
+fn tangent_columns<const C: usize>(
+    params: &SlipParams,
+    s: &StanceState,
+    sens: &SMatrix<f64, 4, C>,
+    (k, b): (f64, f64),
+    (ik, ib): (usize, usize),
+) -> (StanceState, SMatrix<f64, 4, C>) {
+    let lin = stance::linearize(params, s, k, b);
+    let top = sens.fixed_rows::<2>(0);
+    let bottom = sens.fixed_rows::<2>(2);
+    let mut accel: SMatrix<f64, 2, C> = lin.da_dp * top + lin.da_dv * bottom;
+    for r in 0..2 {
+        accel[(r, ik)] += lin.da_dk[r];
+        accel[(r, ib)] += lin.da_db[r];
+    }
+    let mut d = SMatrix::<f64, 4, C>::zeros();
+    d.fixed_rows_mut::<2>(0).copy_from(&bottom);
+    d.fixed_rows_mut::<2>(2).copy_from(&accel);
+    (lin.derivative, d)
+}
+
+/// One RK4 step of `(s, S)` for `C` parameters.
+#[inline(always)]
+fn rk4_columns<const C: usize>(
+    params: &SlipParams,
+    s: &StanceState,
+    m: &SMatrix<f64, 4, C>,
+    spring: (f64, f64),
+    columns: (usize, usize),
+    h: f64,
+) -> (StanceState, SMatrix<f64, 4, C>) {
+    let f =
+        |s: &StanceState, m: &SMatrix<f64, 4, C>| tangent_columns(params, s, m, spring, columns);
+    let (k1, m1) = f(s, m);
+    let (k2, m2) = f(&(s + k1 * (0.5 * h)), &(m + m1 * (0.5 * h)));
+    let (k3, m3) = f(&(s + k2 * (0.5 * h)), &(m + m2 * (0.5 * h)));
+    let (k4, m4) = f(&(s + k3 * h), &(m + m3 * h));
+    (
+        s + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0),
+        m + (m1 + (m2 + m3) * 2.0 + m4) * (h / 6.0),
+    )
+}
+
 /// `(ṡ, Ṡ)` at `(s, S)` for the spring of `half`: `Ṡ = ∂f/∂s · S + ∂f/∂u`.
 pub fn tangent(
     params: &SlipParams,
@@ -73,23 +119,13 @@ pub fn tangent(
     u: &SpringParams,
     half: StanceHalf,
 ) -> (StanceState, Sensitivity) {
-    let (k, b) = half.spring(u);
-    let lin = stance::linearize(params, s, k, b);
-    let top: Matrix2x4<f64> = sens.fixed_rows::<2>(0).into();
-    let bottom: Matrix2x4<f64> = sens.fixed_rows::<2>(2).into();
-    let mut accel = lin.da_dp * top + lin.da_dv * bottom;
-    let (ik, ib) = half.indices();
-    for r in 0..2 {
-        accel[(r, ik)] += lin.da_dk[r];
-        accel[(r, ib)] += lin.da_db[r];
-    }
-    let mut d = Sensitivity::zeros();
-    d.fixed_rows_mut::<2>(0).copy_from(&bottom);
-    d.fixed_rows_mut::<2>(2).copy_from(&accel);
-    (lin.derivative, d)
+    tangent_columns(params, s, sens, half.spring(u), half.indices())
 }
 
-/// One RK4 step of `(s, S)`; its nominal part agrees with [`step`] to rounding.
+/// One RK4 step of `(s, S)`; its nominal part equals [`step`] bit for bit. Before midstance
+/// the `(ks2, b2)` columns of `S` are still zero (nothing has acted through them since
+/// touchdown) and stay so: only the `(ks1, b1)` columns are propagated then (all four if those
+/// columns are not zero).
 pub fn step_with_sensitivity(
     params: &SlipParams,
     s: &StanceState,
@@ -98,14 +134,21 @@ pub fn step_with_sensitivity(
     (t, h, tm): (f64, f64, f64),
 ) -> (StanceState, Sensitivity) {
     split_at_midstance(tm, t, h, (*s, *sens), |(s, m), half, h| {
-        let f = |s: &StanceState, m: &Sensitivity| tangent(params, s, m, u, half);
-        let (k1, m1) = f(&s, &m);
-        let (k2, m2) = f(&(s + k1 * (0.5 * h)), &(m + m1 * (0.5 * h)));
-        let (k3, m3) = f(&(s + k2 * (0.5 * h)), &(m + m2 * (0.5 * h)));
-        let (k4, m4) = f(&(s + k3 * h), &(m + m3 * h));
-        (
-            s + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0),
-            m + (m1 + (m2 + m3) * 2.0 + m4) * (h / 6.0),
-        )
+        let spring = half.spring(u);
+        let second_zero = m
+            .column(1)
+            .iter()
+            .chain(m.column(3).iter())
+            .all(|&v| v == 0.0);
+        if half == StanceHalf::First && second_zero {
+            let first = Matrix4x2::from_columns(&[m.column(0), m.column(2)]);
+            let (s1, first1) = rk4_columns(params, &s, &first, spring, (0, 1), h);
+            let mut m1 = Sensitivity::zeros();
+            m1.set_column(0, &first1.column(0));
+            m1.set_column(2, &first1.column(1));
+            (s1, m1)
+        } else {
+            rk4_columns(params, &s, &m, spring, half.indices(), h)
+        }
     })
 }

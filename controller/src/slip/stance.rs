@@ -39,9 +39,10 @@ impl StanceHalf {
     }
 }
 
-/// Stance leg length `l_st`, Eq. 1.
+/// Stance leg length `l_st`, Eq. 1 (`√(x² + y²)`; `hypot`'s overflow guard is not needed at
+/// leg scale and costs several times a square root in the 500 Hz loop).
 pub fn leg_length(s: &StanceState) -> f64 {
-    s[0].hypot(s[1])
+    (s[0] * s[0] + s[1] * s[1]).sqrt()
 }
 
 /// Stance leg length rate `l̇_st`.
@@ -56,14 +57,49 @@ pub fn leg_acceleration(s: &StanceState, acceleration: &Vector2<f64>) -> f64 {
     (s[2] * s[2] + s[3] * s[3] + s[0] * acceleration[0] + s[1] * acceleration[1] - rate * rate) / l
 }
 
+/// The leg at `s` under spring `(k, b)`: `l`, `1/l`, `l̇` and the spring force of Eq. 2.
+/// `1/l = l·(1/l²)`, so the square root and the division run side by side (this is the
+/// latency-bound inner loop of the return map).
+#[derive(Debug, Clone, Copy)]
+struct Leg {
+    length: f64,
+    inv_length: f64,
+    rate: f64,
+    force: f64,
+}
+
+impl Leg {
+    #[inline(always)]
+    fn at(params: &SlipParams, s: &StanceState, k: f64, b: f64) -> Self {
+        let sq = s[0] * s[0] + s[1] * s[1];
+        let length = sq.sqrt();
+        let inv_sq = 1.0 / sq;
+        let inv_length = length * inv_sq;
+        let rate = (s[0] * s[2] + s[1] * s[3]) * inv_length;
+        Self {
+            length,
+            inv_length,
+            rate,
+            force: k * (params.l_slack - length) - b * rate,
+        }
+    }
+
+    /// CoM acceleration, Eq. 3: the force along the leg over `m`, minus gravity.
+    #[inline(always)]
+    fn acceleration(&self, params: &SlipParams, s: &StanceState) -> Vector2<f64> {
+        let f = self.force * self.inv_length * params.mass.recip();
+        Vector2::new(s[0] * f, s[1] * f - params.gravity)
+    }
+}
+
 /// CoM acceleration, Eqs. 2–3, for spring stiffness `k` and damping `b`.
+#[inline]
 pub fn acceleration(params: &SlipParams, s: &StanceState, k: f64, b: f64) -> Vector2<f64> {
-    let l = leg_length(s);
-    let force = k * (params.l_slack - l) - b * leg_rate(s);
-    Vector2::new(s[0], s[1]) * (force / (params.mass * l)) - Vector2::new(0.0, params.gravity)
+    Leg::at(params, s, k, b).acceleration(params, s)
 }
 
 /// `ṡ = [v, a]`.
+#[inline]
 pub fn derivative(params: &SlipParams, s: &StanceState, k: f64, b: f64) -> StanceState {
     let a = acceleration(params, s, k, b);
     Vector4::new(s[2], s[3], a[0], a[1])
@@ -79,26 +115,36 @@ pub struct Linearization {
     pub da_db: Vector2<f64>,
 }
 
-/// Linearize Eqs. 1–3 at `s` for spring `(k, b)`.
+/// Linearize Eqs. 1–3 at `s` for spring `(k, b)`; `derivative` equals [`derivative`] bit for
+/// bit.
+#[inline]
 pub fn linearize(params: &SlipParams, s: &StanceState, k: f64, b: f64) -> Linearization {
-    let p = Vector2::new(s[0], s[1]);
-    let v = Vector2::new(s[2], s[3]);
-    let l = p.norm();
-    let n = p / l;
-    let rate = n.dot(&v);
-    let force = k * (params.l_slack - l) - b * rate;
+    let leg = Leg::at(params, s, k, b);
+    let a = leg.acceleration(params, s);
     let inv_m = 1.0 / params.mass;
+    let (il, rate, force) = (leg.inv_length, leg.rate, leg.force);
+    let (nx, ny) = (s[0] * il, s[1] * il);
+    let (vx, vy) = (s[2], s[3]);
     // ∂l̇/∂p = (v − l̇ n) / l, ∂force/∂p = −k n − b ∂l̇/∂p, ∂n/∂p = (I − n nᵀ) / l.
-    let dforce_dp = -k * n - b * (v - rate * n) / l;
-    let nnt = n * n.transpose();
-    let da_dp = (n * dforce_dp.transpose() + (Matrix2::identity() - nnt) * (force / l)) * inv_m;
-    let da_dv = nnt * (-b * inv_m);
-    let a = n * (force * inv_m) - Vector2::new(0.0, params.gravity);
+    let fx = -k * nx - b * (vx - rate * nx) * il;
+    let fy = -k * ny - b * (vy - rate * ny) * il;
+    let fl = force * il;
+    let (nxx, nxy, nyy) = (nx * nx, nx * ny, ny * ny);
+    let da_dp = Matrix2::new(
+        (nx * fx + (1.0 - nxx) * fl) * inv_m,
+        (nx * fy - nxy * fl) * inv_m,
+        (ny * fx - nxy * fl) * inv_m,
+        (ny * fy + (1.0 - nyy) * fl) * inv_m,
+    );
+    let bm = -b * inv_m;
+    let da_dv = Matrix2::new(nxx * bm, nxy * bm, nxy * bm, nyy * bm);
+    let dk = (params.l_slack - leg.length) * inv_m;
+    let db = -rate * inv_m;
     Linearization {
-        derivative: Vector4::new(v[0], v[1], a[0], a[1]),
+        derivative: Vector4::new(vx, vy, a[0], a[1]),
         da_dp,
         da_dv,
-        da_dk: n * ((params.l_slack - l) * inv_m),
-        da_db: n * (-rate * inv_m),
+        da_dk: Vector2::new(nx * dk, ny * dk),
+        da_db: Vector2::new(nx * db, ny * db),
     }
 }

@@ -74,6 +74,7 @@ impl Default for StiffnessSettings {
             acceptance: 1.0,
             solver: LmSettings {
                 residual_tolerance: 0.1,
+                cost_tolerance: 1e-3,
                 ..LmSettings::default()
             },
         }

@@ -88,7 +88,12 @@ impl TouchdownEvent {
     /// Whether touchdown lies in the tick `(t_a, t_b]` whose ends have swing-foot heights
     /// `e_a`, `e_b`: armed from midstance, foot above and then at or below the virtual ground.
     pub fn crosses(&self, t_a: f64, e_a: f64, e_b: f64) -> bool {
-        t_a + 1e-9 >= self.midstance && e_a > 0.0 && e_b <= 0.0
+        self.armed(t_a) && e_a > 0.0 && e_b <= 0.0
+    }
+
+    /// Whether a crossing in a tick starting at `t` counts: from midstance on.
+    pub fn armed(&self, t: f64) -> bool {
+        t + 1e-9 >= self.midstance
     }
 
     /// Locate the crossing between `a` and `b` (requires [`Self::crosses`]) on the Hermite
