@@ -3,7 +3,8 @@
 use slipwalk::params::SlipParams;
 use slipwalk::slip::{
     Infeasibility, ResidualScales, SpringParams, StanceState, StepContext, StiffnessOptimizer,
-    StiffnessResult, StiffnessSettings, TouchdownState, desired_touchdown, return_map, rk4, stance,
+    StiffnessResult, StiffnessSettings, TouchdownState, desired_touchdown, predict, return_map,
+    rk4, stance,
 };
 
 fn energy(p: &SlipParams, s: &StanceState, k: f64) -> f64 {
@@ -128,6 +129,73 @@ fn jacobian_matches_finite_differences() {
                 fd[r],
                 jac.touchdown[(r, c)]
             );
+        }
+    }
+}
+
+#[test]
+fn predict_is_the_return_map_without_its_jacobian() {
+    let (p, x, ctx) = setup();
+    let u = SpringParams::new(900.0, 1050.0, 40.0, 80.0);
+    let target = desired_touchdown(0.28, 0.40);
+    let (with_jacobian, _) = return_map(&p, &x, &ctx, &u, &target).unwrap();
+    assert_eq!(predict(&p, &x, &ctx, &u, &target).unwrap(), with_jacobian);
+}
+
+#[test]
+fn first_half_sensitivity_skips_only_zero_columns() {
+    // Before midstance the (ks2, b2) columns of S are zero and are not propagated; non-zero
+    // ones must be propagated like the others (compare with the general RK4 of the tangent).
+    let p = SlipParams::fig4();
+    let u = SpringParams::new(900.0, 1050.0, 40.0, 80.0);
+    let s = StanceState::new(-0.03, 0.405, 0.3, -0.05);
+    let (t, h, tm) = (0.0, p.dt, 0.1);
+    let full = |sens: &rk4::Sensitivity| {
+        let f = |s: &StanceState, m: &rk4::Sensitivity| {
+            rk4::tangent(&p, s, m, &u, stance::StanceHalf::First)
+        };
+        let (k1, m1) = f(&s, sens);
+        let (k2, m2) = f(&(s + k1 * (0.5 * h)), &(sens + m1 * (0.5 * h)));
+        let (k3, m3) = f(&(s + k2 * (0.5 * h)), &(sens + m2 * (0.5 * h)));
+        let (_, m4) = f(&(s + k3 * h), &(sens + m3 * h));
+        sens + (m1 + (m2 + m3) * 2.0 + m4) * (h / 6.0)
+    };
+    let mut zero_second = rk4::Sensitivity::from_fn(|r, c| 0.01 * (r + 1) as f64 * (c + 1) as f64);
+    zero_second.column_mut(1).fill(0.0);
+    zero_second.column_mut(3).fill(0.0);
+    let dense = rk4::Sensitivity::from_fn(|r, c| 0.01 * (r + 1) as f64 * (c + 2) as f64);
+    for sens in [zero_second, dense] {
+        let (_, fast) = rk4::step_with_sensitivity(&p, &s, &sens, &u, (t, h, tm));
+        let reference = full(&sens);
+        assert!((fast - reference).amax() < 1e-14, "{fast} vs {reference}");
+    }
+}
+
+#[test]
+fn walking_robot_converges_from_a_walk() {
+    // §4.1's 4.87 kg robot, warm-started from the static-equilibrium stiffness: after a few
+    // walked steps (Eq. 5's position lag built up) the steady-walk targets are reachable.
+    let p = SlipParams::walking_robot();
+    let opt = StiffnessOptimizer::new(p, StiffnessSettings::default());
+    let k = p.mass * p.gravity / (p.l_slack - p.com_height);
+    let warm = SpringParams::new(k, k, 10.0, 10.0);
+    for v in [0.15, 0.25, 0.35] {
+        let target = desired_touchdown(v, p.com_height);
+        let (mut x, mut u) = (target, warm);
+        let mut ctx = StepContext::start(&p, &x);
+        for step in 0..8 {
+            let result = opt.optimize(&x, &ctx, &target, &u);
+            if step > 0 {
+                let s = result.converged();
+                assert!(s.is_some(), "v = {v}, step {step}: {result:?}");
+                let s = s.unwrap();
+                assert!((s.prediction.touchdown[0] - v).abs() <= 0.01);
+                assert!((s.prediction.touchdown[2] - p.com_height).abs() <= 0.002);
+                assert!(s.prediction.max_leg_length < p.l_slack);
+            }
+            u = result.u_or(&u);
+            let next = predict(&p, &x, &ctx, &u, &target).unwrap();
+            (x, ctx) = (next.touchdown, next.next_context);
         }
     }
 }

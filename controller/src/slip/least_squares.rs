@@ -1,12 +1,14 @@
 //! Bounded nonlinear least squares: projected Levenberg–Marquardt on fixed-size types.
 //!
 //! Minimizes `½‖r(x)‖²` subject to `lower ≤ x ≤ upper`. Each iteration freezes the variables
-//! at a bound whose gradient points outward (the active set), solves the Marquardt-scaled
-//! normal equations `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀr` for the free ones by Cholesky, projects
-//! `x + δ` onto the box and accepts it when the cost decreases (gain ratio against the linear
-//! model's prediction for the projected step drives Nielsen's λ update), so the accepted point
-//! is always the best one evaluated. A trial
-//! point where the residual cannot be evaluated is treated as a failed step. No allocation.
+//! at a bound whose gradient points outward (the active set) and solves the Marquardt-scaled
+//! normal equations `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀr` for the free ones by Cholesky, again on
+//! the face of the box the step reaches ([`damped_step`]), so the step stays in the box and is
+//! optimal for the damped model there. A trial is accepted when the cost decreases, so the
+//! accepted point is always the best one evaluated; a trial point where the residual cannot be
+//! evaluated is a failed step. λ (dimensionless) drops 5× after a good first try and, after a
+//! rejection, rises until the step is as short as the minimizer of the cost interpolated along
+//! the rejected step (a trust-region-like shrink that costs no evaluation). No allocation.
 
 use nalgebra::{Cholesky, SMatrix, SVector};
 
@@ -18,6 +20,12 @@ pub trait LeastSquaresProblem<const N: usize, const M: usize> {
         &mut self,
         x: &SVector<f64, N>,
     ) -> Result<(SVector<f64, M>, SMatrix<f64, M, N>), Self::Error>;
+
+    /// Whether a point with residual `r` already meets the caller's needs: there the
+    /// iteration stops at [`LmSettings::acceptable_cost_tolerance`].
+    fn acceptable(&self, _r: &SVector<f64, M>) -> bool {
+        false
+    }
 }
 
 /// Stopping rules.
@@ -34,7 +42,10 @@ pub struct LmSettings {
     /// shrunk by rejections) lowered the cost by less than this fraction of it: the minimum
     /// (on a bound or with a non-zero residual) is reached to about that precision. 0: off.
     pub cost_tolerance: f64,
-    /// Initial λ relative to the largest diagonal entry of `JᵀJ`.
+    /// At points the problem calls [`LeastSquaresProblem::acceptable`]: stop when any accepted
+    /// step lowered the cost by less than this fraction of it. 0: off.
+    pub acceptable_cost_tolerance: f64,
+    /// Initial λ (dimensionless: it multiplies `diag(JᵀJ)`).
     pub initial_lambda: f64,
 }
 
@@ -46,6 +57,7 @@ impl Default for LmSettings {
             step_tolerance: 1e-10,
             gradient_tolerance: 1e-12,
             cost_tolerance: 0.0,
+            acceptable_cost_tolerance: 0.0,
             initial_lambda: 1e-3,
         }
     }
@@ -57,7 +69,8 @@ pub enum Termination {
     ResidualSmall,
     StepSmall,
     GradientSmall,
-    /// A full (first-λ) step gained less than `cost_tolerance` of the cost.
+    /// An accepted step gained less than `cost_tolerance` (first-λ steps) or, at an acceptable
+    /// point, `acceptable_cost_tolerance` of the cost.
     CostStalled,
     /// λ grew without finding a decrease: a local minimum (or a wall of failed evaluations).
     NoProgress,
@@ -149,7 +162,6 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
     let (mut r, mut j) = problem.evaluate(&x)?;
     let mut evaluations = 1;
     let mut lambda = -1.0;
-    let mut nu = 2.0;
     let done = |x, r, j, iterations, evaluations, termination| LmOutcome {
         x,
         residual: r,
@@ -206,8 +218,7 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
         let mut stalled = false;
         loop {
             let Some(delta) = damped_step(&h, &g, &diag, lambda, free, (&x, lower, upper)) else {
-                lambda *= nu;
-                nu *= 2.0;
+                lambda *= 2.0;
                 if lambda > LAMBDA_MAX {
                     return Ok(done(
                         x,
@@ -239,16 +250,23 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
             let jd = j * step;
             let predicted = -(g.dot(&step) + 0.5 * jd.norm_squared());
             evaluations += 1;
+            let mut trial_cost = None;
             let rho = match problem.evaluate(&trial) {
                 Ok((rt, jt)) => {
-                    let actual = cost - 0.5 * rt.norm_squared();
+                    let new_cost = 0.5 * rt.norm_squared();
+                    trial_cost = Some(new_cost);
+                    let actual = cost - new_cost;
                     let rho = if predicted > 0.0 {
                         actual / predicted
                     } else {
                         -1.0
                     };
                     if rho > 0.0 {
-                        stalled = first_try && actual < settings.cost_tolerance * cost;
+                        stalled = if problem.acceptable(&rt) {
+                            actual < settings.acceptable_cost_tolerance * cost
+                        } else {
+                            first_try && actual < settings.cost_tolerance * cost
+                        };
                         (x, r, j) = (trial, rt, jt);
                     }
                     rho
@@ -266,22 +284,46 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
                 ));
             }
             if rho > 0.0 {
-                lambda *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
-                nu = 2.0;
+                lambda *= if rho > 0.75 && first_try {
+                    0.2
+                } else if rho < 0.25 {
+                    2.0
+                } else {
+                    1.0
+                };
                 break;
             }
             first_try = false;
-            lambda *= nu;
-            nu *= 2.0;
-            if lambda > LAMBDA_MAX {
-                return Ok(done(
-                    x,
-                    r,
-                    j,
-                    iteration,
-                    evaluations,
-                    Termination::NoProgress,
-                ));
+            // Rejected: shrink the step to the minimizer of the cost's quadratic interpolant
+            // along it (a quarter of it if the residual failed), 0.1–0.5 of its scaled length,
+            // by raising λ until the damped step is that short (no evaluations needed).
+            let slope = g.dot(&step);
+            let fraction = trial_cost.map_or(0.25, |c| {
+                let curvature = c - cost - slope;
+                if curvature > 0.0 {
+                    (-slope / (2.0 * curvature)).clamp(0.1, 0.5)
+                } else {
+                    0.5
+                }
+            });
+            let scaled = |d: &SVector<f64, N>| d.component_mul(&diag.map(f64::sqrt)).norm();
+            let radius = fraction * scaled(&step);
+            loop {
+                lambda *= 2.0;
+                if lambda > LAMBDA_MAX {
+                    return Ok(done(
+                        x,
+                        r,
+                        j,
+                        iteration,
+                        evaluations,
+                        Termination::NoProgress,
+                    ));
+                }
+                let shorter = damped_step(&h, &g, &diag, lambda, free, (&x, lower, upper));
+                if shorter.is_some_and(|d| scaled(&(project(&(x + d)) - x)) <= radius) {
+                    break;
+                }
             }
         }
     }
@@ -323,12 +365,18 @@ mod tests {
     fn finds_the_unconstrained_optimum() {
         let lo = Vector2::new(-5.0, -5.0);
         let hi = Vector2::new(5.0, 5.0);
+        // ‖r‖ ≤ 1e-6 allows |y − 1| ≈ 2|x − 1| ≈ 2e-6: ask for a residual that implies the
+        // 1e-6 distance asserted below.
+        let settings = LmSettings {
+            residual_tolerance: 1e-9,
+            ..LmSettings::default()
+        };
         let out = minimize(
             &mut Rosenbrock,
             &Vector2::new(-1.2, 1.0),
             &lo,
             &hi,
-            &LmSettings::default(),
+            &settings,
         )
         .unwrap();
         assert_eq!(out.termination, Termination::ResidualSmall);

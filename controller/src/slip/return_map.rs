@@ -226,14 +226,14 @@ fn crossing_jacobian(
 #[inline(always)]
 fn integrate<C: Copy, L: Copy, R>(
     params: &SlipParams,
-    (x, ctx, desired): (&TouchdownState, &StepContext, &TouchdownState),
+    (s0, event): &(StanceState, TouchdownEvent),
     (companion, leg_companion): (C, L),
     advance: impl Fn(&StanceState, &C, (f64, f64, f64)) -> (StanceState, C),
     finite: impl Fn(&StanceState, &C) -> bool,
     leg_gradient: impl Fn(&StanceState, &C, f64) -> L,
     finish: impl FnOnce(&TouchdownEvent, [(f64, StanceState, C); 2], (f64, L)) -> R,
 ) -> Result<R, MapError> {
-    let (s0, event) = begin_step(params, x, ctx, desired)?;
+    let (s0, event) = (*s0, *event);
     let mut longest = (stance::leg_length(&s0), leg_companion);
     if longest.0 <= 0.0 {
         return Err(MapError::BadState);
@@ -282,7 +282,7 @@ pub fn predict(
     let (k, b) = StanceHalf::Second.spring(u);
     integrate(
         params,
-        (x, ctx, desired),
+        &begin_step(params, x, ctx, desired)?,
         ((), ()),
         |s, (), step| (rk4::step(params, s, u, step), ()),
         |s, ()| all_finite(s),
@@ -308,9 +308,18 @@ pub fn return_map(
     u: &SpringParams,
     desired: &TouchdownState,
 ) -> Result<(StepPrediction, MapJacobian), MapError> {
+    return_map_from(params, &begin_step(params, x, ctx, desired)?, u)
+}
+
+/// [`return_map`] from a [`begin_step`] result (it does not depend on `u`).
+pub(crate) fn return_map_from(
+    params: &SlipParams,
+    start: &(StanceState, TouchdownEvent),
+    u: &SpringParams,
+) -> Result<(StepPrediction, MapJacobian), MapError> {
     integrate(
         params,
-        (x, ctx, desired),
+        start,
         (Sensitivity::zeros(), RowVector4::zeros()),
         |s, sens, step| rk4::step_with_sensitivity(params, s, sens, u, step),
         |s, sens| all_finite(s.iter().chain(sens.iter())),

@@ -58,8 +58,6 @@ pub fn leg_acceleration(s: &StanceState, acceleration: &Vector2<f64>) -> f64 {
 }
 
 /// The leg at `s` under spring `(k, b)`: `l`, `1/l`, `l̇` and the spring force of Eq. 2.
-/// `1/l = l·(1/l²)`, so the square root and the division run side by side (this is the
-/// latency-bound inner loop of the return map).
 #[derive(Debug, Clone, Copy)]
 struct Leg {
     length: f64,
@@ -83,19 +81,23 @@ impl Leg {
             force: k * (params.l_slack - length) - b * rate,
         }
     }
-
-    /// CoM acceleration, Eq. 3: the force along the leg over `m`, minus gravity.
-    #[inline(always)]
-    fn acceleration(&self, params: &SlipParams, s: &StanceState) -> Vector2<f64> {
-        let f = self.force * self.inv_length * params.mass.recip();
-        Vector2::new(s[0] * f, s[1] * f - params.gravity)
-    }
 }
 
-/// CoM acceleration, Eqs. 2–3, for spring stiffness `k` and damping `b`.
+/// CoM acceleration, Eqs. 2–3, for spring stiffness `k` and damping `b`:
+/// `a = p·f − g·e_y` with `f = (k (l_slack − l) − b l̇) / (m l)
+/// = (k l_slack/m)/l − (k/m + (b/m)(p·v)/l²)`. Written so, the square root and the division
+/// `1/l²` run side by side and only two operations follow them: this is the latency-bound
+/// inner loop of the return map.
 #[inline]
 pub fn acceleration(params: &SlipParams, s: &StanceState, k: f64, b: f64) -> Vector2<f64> {
-    Leg::at(params, s, k, b).acceleration(params, s)
+    let sq = s[0] * s[0] + s[1] * s[1];
+    let inv_sq = 1.0 / sq;
+    let inv_length = sq.sqrt() * inv_sq;
+    let inv_m = 1.0 / params.mass;
+    let (stiff, damp) = (k * inv_m, b * inv_m);
+    let rest = stiff + damp * (s[0] * s[2] + s[1] * s[3]) * inv_sq;
+    let f = (stiff * params.l_slack) * inv_length - rest;
+    Vector2::new(s[0] * f, s[1] * f - params.gravity)
 }
 
 /// `ṡ = [v, a]`.
@@ -120,7 +122,7 @@ pub struct Linearization {
 #[inline]
 pub fn linearize(params: &SlipParams, s: &StanceState, k: f64, b: f64) -> Linearization {
     let leg = Leg::at(params, s, k, b);
-    let a = leg.acceleration(params, s);
+    let a = acceleration(params, s, k, b);
     let inv_m = 1.0 / params.mass;
     let (il, rate, force) = (leg.inv_length, leg.rate, leg.force);
     let (nx, ny) = (s[0] * il, s[1] * il);

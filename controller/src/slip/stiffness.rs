@@ -13,13 +13,16 @@
 //! ticks, zero while the leg stays `margin` (1 mm) short of `l_slack`. Its weight makes a
 //! 0.1 mm excursion into the margin cost as much as the whole velocity tolerance, so the
 //! solution keeps `l < l_slack`. Solved by [`least_squares::minimize`] with the Jacobian from
-//! forward sensitivities ([`return_map`]).
+//! forward sensitivities ([`super::return_map::return_map`]).
 
 use nalgebra::{Matrix4, Vector4};
 
 use super::least_squares::{self, LeastSquaresProblem, LmSettings, Termination};
-use super::return_map::{MapError, StepContext, StepPrediction, TouchdownState, return_map};
-use super::stance::SpringParams;
+use super::return_map::{
+    MapError, StepContext, StepPrediction, TouchdownState, begin_step, return_map_from,
+};
+use super::stance::{SpringParams, StanceState};
+use super::touchdown::TouchdownEvent;
 use crate::params::SlipParams;
 
 /// Desired touchdown state `X_d = [v_x, 0, h]`. We ask for `v_y = 0` at touchdown: the
@@ -59,10 +62,14 @@ pub struct StiffnessSettings {
     pub scales: ResidualScales,
     /// The penalty starts at `l_slack − leg_margin` (m).
     pub leg_margin: f64,
-    /// The solver stops at `‖r‖ ≤ 0.1` (1 mm/s, 0.2 mm): well inside the acceptance, and few
-    /// iterations. A solution is accepted when every target residual is within this many scale units
+    /// A solution is accepted when every target residual is within this many scale units
     /// (1 = within 0.01 m/s and 2 mm) and `l_max < l_slack`.
     pub acceptance: f64,
+    /// The solver stops at `‖r‖ ≤ 0.1` (1 mm/s, 0.2 mm), well inside the acceptance; where the
+    /// target is out of reach, at the minimum on the bounds once a full step gains < 0.1 % of
+    /// the cost, or, once the point is accepted (and clear of the leg margin), once a step
+    /// gains < 3 %: polishing an accepted point further moves the touchdown by a fraction of
+    /// the tolerance and costs most of the evaluations.
     pub solver: LmSettings,
 }
 
@@ -75,6 +82,7 @@ impl Default for StiffnessSettings {
             solver: LmSettings {
                 residual_tolerance: 0.1,
                 cost_tolerance: 1e-3,
+                acceptable_cost_tolerance: 0.03,
                 ..LmSettings::default()
             },
         }
@@ -182,8 +190,8 @@ impl StiffnessResult {
 struct Problem<'a> {
     params: &'a SlipParams,
     settings: &'a StiffnessSettings,
-    touchdown: &'a TouchdownState,
-    context: &'a StepContext,
+    /// [`begin_step`] of this touchdown (independent of `u`).
+    start: Result<(StanceState, TouchdownEvent), MapError>,
     desired: &'a TouchdownState,
     best: Option<(f64, SpringParams, StepPrediction)>,
 }
@@ -192,8 +200,8 @@ impl LeastSquaresProblem<4, 4> for Problem<'_> {
     type Error = MapError;
 
     fn evaluate(&mut self, u: &SpringParams) -> Result<(Vector4<f64>, Matrix4<f64>), MapError> {
-        let (prediction, jacobian) =
-            return_map(self.params, self.touchdown, self.context, u, self.desired)?;
+        let start = self.start.as_ref().map_err(|e| *e)?;
+        let (prediction, jacobian) = return_map_from(self.params, start, u)?;
         let sc = &self.settings.scales;
         let weights = [sc.velocity, sc.vertical_velocity, sc.height].map(f64::recip);
         let mut r = Vector4::zeros();
@@ -212,6 +220,11 @@ impl LeastSquaresProblem<4, 4> for Problem<'_> {
             self.best = Some((cost, *u, prediction));
         }
         Ok((r, j))
+    }
+
+    /// On target within the acceptance with the leg out of the penalty margin.
+    fn acceptable(&self, r: &Vector4<f64>) -> bool {
+        r.fixed_rows::<3>(0).amax() <= self.settings.acceptance && r[3] == 0.0
     }
 }
 
@@ -240,8 +253,7 @@ impl StiffnessOptimizer {
         let mut problem = Problem {
             params: &self.params,
             settings: &self.settings,
-            touchdown,
-            context,
+            start: begin_step(&self.params, touchdown, context, desired),
             desired,
             best: None,
         };

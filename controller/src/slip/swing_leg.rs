@@ -83,7 +83,21 @@ impl SwingLegProfile {
         })
     }
 
+    /// `l_sw` at time `t` after touchdown ([`Self::at`]'s length, without the derivatives).
+    #[inline]
+    pub fn length(&self, t: f64) -> f64 {
+        if t >= self.duration {
+            return self.l_slack;
+        }
+        let tau = t.max(0.0) / self.duration;
+        self.coefficients
+            .iter()
+            .rev()
+            .fold(0.0, |p, &c| p * tau + c)
+    }
+
     /// `l_sw`, `l̇_sw`, `l̈_sw` at time `t` after touchdown; `l_slack` at rest after `T_sw`.
+    #[inline]
     pub fn at(&self, t: f64) -> LegMotion {
         if t >= self.duration {
             return LegMotion {
@@ -114,12 +128,12 @@ impl SwingLegProfile {
     /// swing foot lands at a leg length of `length`.
     pub fn time_to_reach(&self, length: f64) -> f64 {
         let (mut lo, mut hi) = (0.5 * self.duration, self.duration);
-        if self.at(lo).length >= length {
+        if self.length(lo) >= length {
             return lo;
         }
         for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
-            if self.at(mid).length >= length {
+            if self.length(mid) >= length {
                 hi = mid;
             } else {
                 lo = mid;

@@ -69,7 +69,7 @@ pub struct TouchdownEvent {
 impl TouchdownEvent {
     /// Swing foot height above the virtual foot placement (m); touchdown at zero.
     pub fn height(&self, s: &StanceState, t: f64) -> f64 {
-        let l = self.swing.at(t).length;
+        let l = self.swing.length(t);
         let z = self.foot.zeta(s, t);
         s[1] - (l * l - z * z).max(MIN_REACH_SQ).sqrt()
     }
