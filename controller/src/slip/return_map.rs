@@ -220,7 +220,9 @@ fn crossing_jacobian(
 }
 
 /// The stance integrated tick by tick until the virtual touchdown: `advance` steps the state
-/// and its companion `C` (the sensitivity, or nothing), `leg_gradient` gives the companion
+/// and its companion `C` (the sensitivity, or nothing), `finite` tests a tick for divergence
+/// (by the sum of its entries: a NaN or an infinity makes it non-finite, and stance values are
+/// far from overflowing it; cheaper than testing each entry), `leg_gradient` gives the companion
 /// of the leg length `l` at a new longest leg, `finish` gets the touchdown event, the two
 /// ticks around the crossing and the longest leg with its companion.
 #[inline(always)]
@@ -267,10 +269,6 @@ fn integrate<C: Copy, L: Copy, R>(
     })
 }
 
-fn all_finite<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool {
-    values.into_iter().all(|v| v.is_finite())
-}
-
 /// `f(X^n, u)` alone: [`return_map`]'s prediction bit for bit, at about half the cost.
 pub fn predict(
     params: &SlipParams,
@@ -285,7 +283,7 @@ pub fn predict(
         &begin_step(params, x, ctx, desired)?,
         ((), ()),
         |s, (), step| (rk4::step(params, s, u, step), ()),
-        |s, ()| all_finite(s),
+        |s, ()| s.sum().is_finite(),
         |_, (), _| (),
         |event, [(t, s, ()), (t1, s1, ())], (l_max, ())| {
             let node = |t, s: StanceState| Node {
@@ -322,7 +320,7 @@ pub(crate) fn return_map_from(
         start,
         (Sensitivity::zeros(), RowVector4::zeros()),
         |s, sens, step| rk4::step_with_sensitivity(params, s, sens, u, step),
-        |s, sens| all_finite(s.iter().chain(sens.iter())),
+        |s, sens| (s.sum() + sens.sum()).is_finite(),
         |s, sens, l| (sens.row(0) * s[0] + sens.row(1) * s[1]) / l,
         |event, [(t, s, sens), (t1, s1, sens1)], (l_max, dl_max)| {
             let a = tangent_node(params, t, s, sens, u);

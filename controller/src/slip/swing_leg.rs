@@ -12,6 +12,9 @@
 
 use nalgebra::{Matrix4, SVector, Vector4};
 
+/// Resolution (s) of [`SwingLegProfile::time_to_reach`].
+const TIME_RESOLUTION: f64 = 1e-12;
+
 /// Length, rate and acceleration of a leg (m, m/s, m/s²).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LegMotion {
@@ -131,7 +134,7 @@ impl SwingLegProfile {
         if self.length(lo) >= length {
             return lo;
         }
-        for _ in 0..60 {
+        while hi - lo > TIME_RESOLUTION {
             let mid = 0.5 * (lo + hi);
             if self.length(mid) >= length {
                 hi = mid;
