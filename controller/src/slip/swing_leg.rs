@@ -12,6 +12,9 @@
 
 use nalgebra::{Matrix4, SVector, Vector4};
 
+/// Resolution (s) of [`SwingLegProfile::time_to_reach`].
+const TIME_RESOLUTION: f64 = 1e-12;
+
 /// Length, rate and acceleration of a leg (m, m/s, m/s²).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LegMotion {
@@ -83,7 +86,21 @@ impl SwingLegProfile {
         })
     }
 
+    /// `l_sw` at time `t` after touchdown ([`Self::at`]'s length, without the derivatives).
+    #[inline]
+    pub fn length(&self, t: f64) -> f64 {
+        if t >= self.duration {
+            return self.l_slack;
+        }
+        let tau = t.max(0.0) / self.duration;
+        self.coefficients
+            .iter()
+            .rev()
+            .fold(0.0, |p, &c| p * tau + c)
+    }
+
     /// `l_sw`, `l̇_sw`, `l̈_sw` at time `t` after touchdown; `l_slack` at rest after `T_sw`.
+    #[inline]
     pub fn at(&self, t: f64) -> LegMotion {
         if t >= self.duration {
             return LegMotion {
@@ -114,12 +131,12 @@ impl SwingLegProfile {
     /// swing foot lands at a leg length of `length`.
     pub fn time_to_reach(&self, length: f64) -> f64 {
         let (mut lo, mut hi) = (0.5 * self.duration, self.duration);
-        if self.at(lo).length >= length {
+        if self.length(lo) >= length {
             return lo;
         }
-        for _ in 0..60 {
+        while hi - lo > TIME_RESOLUTION {
             let mid = 0.5 * (lo + hi);
-            if self.at(mid).length >= length {
+            if self.length(mid) >= length {
                 hi = mid;
             } else {
                 lo = mid;

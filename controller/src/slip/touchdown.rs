@@ -69,7 +69,7 @@ pub struct TouchdownEvent {
 impl TouchdownEvent {
     /// Swing foot height above the virtual foot placement (m); touchdown at zero.
     pub fn height(&self, s: &StanceState, t: f64) -> f64 {
-        let l = self.swing.at(t).length;
+        let l = self.swing.length(t);
         let z = self.foot.zeta(s, t);
         s[1] - (l * l - z * z).max(MIN_REACH_SQ).sqrt()
     }
@@ -88,7 +88,12 @@ impl TouchdownEvent {
     /// Whether touchdown lies in the tick `(t_a, t_b]` whose ends have swing-foot heights
     /// `e_a`, `e_b`: armed from midstance, foot above and then at or below the virtual ground.
     pub fn crosses(&self, t_a: f64, e_a: f64, e_b: f64) -> bool {
-        t_a + 1e-9 >= self.midstance && e_a > 0.0 && e_b <= 0.0
+        self.armed(t_a) && e_a > 0.0 && e_b <= 0.0
+    }
+
+    /// Whether a crossing in a tick starting at `t` counts: from midstance on.
+    pub fn armed(&self, t: f64) -> bool {
+        t + 1e-9 >= self.midstance
     }
 
     /// Locate the crossing between `a` and `b` (requires [`Self::crosses`]) on the Hermite
