@@ -197,7 +197,8 @@ fn accelerometer_reads_gravity_when_static() {
 fn loop_ticks_at_500_hz_and_contacts_switch() {
     let mut options = WalkOptions::new(scene::resolve("flat").unwrap());
     options.duration = 0.4;
-    let run = walk::run_with(&options, |_| Ok(HoldStand)).unwrap();
+    // The controller stands still for its first 0.5 s (GaitParams::stand_time).
+    let run = walk::run(&options).unwrap();
     assert_eq!(run.ticks.len(), 200);
     for (k, t) in run.ticks.iter().enumerate() {
         assert!((t.sensors.time - 0.002 * k as f64).abs() < 1e-9, "tick {k}");
