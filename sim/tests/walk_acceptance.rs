@@ -8,7 +8,9 @@
 //! 5. the large robot on its course: no fall.
 //!
 //! Speed errors are MuJoCo's true CoM v_x at the touchdowns after the 3 start-up steps
-//! (walk_summary.rs).
+//! (walk_summary.rs). What the controller achieves so far runs (flat 20 s at 0.3 and 0.1 m/s,
+//! with noise, the large robot on flat); the acceptance criteria it does not meet yet are
+//! ignored with the figures measured at the commit that set the reason.
 
 use slipwalk::Config;
 use slipwalk_sim::push::Push;
@@ -36,7 +38,18 @@ fn assert_walked(run: &WalkRun) {
 }
 
 #[test]
-#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+fn flat_20_s_without_falling() {
+    for speed in [0.1, 0.3] {
+        assert_walked(&walk("flat", speed, |_| {}));
+    }
+    assert_walked(&walk("flat", 0.3, |o| o.noise = Some(1)));
+    let large = walk("large/flat", 0.3, |_| {});
+    assert_eq!(large.summary.robot, slipwalk_sim::robot_preset::Robot::Large);
+    assert_walked(&large);
+}
+
+#[test]
+#[ignore = "measured 0.060 m/s: the touchdown speed overshoots to 0.36 m/s after start-up"]
 fn flat_at_0_3() {
     let run = walk("flat", 0.3, |_| {});
     assert_walked(&run);
@@ -45,7 +58,7 @@ fn flat_at_0_3() {
 }
 
 #[test]
-#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+#[ignore = "measured: falls stepping down the stairs, fault at 4.1 s, x = 1.3 m"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -67,7 +80,7 @@ fn touchdowns(speed: f64) -> Vec<f64> {
 }
 
 #[test]
-#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+#[ignore = "measured: a +5 N·s push at 5.1 s (0.3 m/s) ends in a fall at 5.4 s"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         let td = touchdowns(speed);
@@ -110,7 +123,7 @@ fn pushes_in_single_support() {
 }
 
 #[test]
-#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+#[ignore = "measured: falls stepping down the stairs, as without noise"]
 fn course_with_noise() {
     for seed in [1, 2, 3] {
         assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));
@@ -118,7 +131,7 @@ fn course_with_noise() {
 }
 
 #[test]
-#[ignore = "the controller does not walk in MuJoCo yet (Fault in the first step on flat)"]
+#[ignore = "measured: falls on the stairs at 4.4 s, x = 1.5 m"]
 fn large_robot_course() {
     let run = walk("large/course", 0.3, |_| {});
     assert_eq!(run.summary.robot, slipwalk_sim::robot_preset::Robot::Large);

@@ -143,13 +143,13 @@ def test_illegal_calls_return_an_error(fmu_path):
 # Measured on main at a30d48a: the controller itself stops walking (status fault) at 7.664 s on
 # flat (1.93 m) and 2.222 s on the course (0.44 m), exactly as `slipwalk walk` in process does.
 NOT_YET_WALKING = pytest.mark.xfail(
-    reason="the walking controller faults at 7.664 s (flat) / 2.222 s (course), in process too",
-    strict=False,
+    reason="issue 5: the walking controller falls on the course stepping down the stairs "
+    "(in process too: `slipwalk walk --scene course` faults at 3.9 s, x = 1.2 m)",
+    strict=True,
 )
 
 
-@pytest.mark.parametrize("scene", [pytest.param("flat", marks=NOT_YET_WALKING),
-                                   pytest.param("course", marks=NOT_YET_WALKING)])
+@pytest.mark.parametrize("scene", ["flat", pytest.param("course", marks=NOT_YET_WALKING)])
 def test_cosimulation_walks_20_s_without_falling(fmu_path, cosim, scene):
     r = cosim.run(SCENES / f"{scene}.xml", 20.0, fmu_path)
     assert r.fall is None, f"fell ({r.fall}) at {r.fall_time} s after {r.distance:.3f} m"

@@ -22,18 +22,26 @@ def test_plugin_is_registered():
     assert m.nplugin == 1 and (m.actuator_plugin >= 0).sum() == 4
 
 
-@pytest.mark.xfail(
-    reason="measured with main at a30d48a: plain mj_step loop falls at t = 2.70 s, "
-    "x = 1.03 m on course.xml; the walking controller is still being tuned (issue 5)",
-    strict=False,
-)
-def test_course_20_s_no_fall():
-    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/course.xml"))
+def walk_20_s(scene: str) -> None:
+    m = mujoco.MjModel.from_xml_path(str(MODELS / scene))
     d = start(m)
     while d.time < 20.0:
         mujoco.mj_step(m, d)
         assert d.qpos[1] > 0.3, f"fell at t = {d.time:.3f} s, x = {d.qpos[0]:.3f} m"
     assert d.qpos[0] > 3.0
+
+
+def test_flat_20_s_no_fall():
+    walk_20_s("scenes/flat.xml")
+
+
+@pytest.mark.xfail(
+    reason="issue 5: the walking controller falls on the course stepping down the stairs "
+    "(`slipwalk walk --scene course` faults at 3.9 s, x = 1.2 m)",
+    strict=True,
+)
+def test_course_20_s_no_fall():
+    walk_20_s("scenes/course.xml")
 
 
 def plugin_scene(config: str) -> str:
@@ -156,7 +164,7 @@ def test_two_robots_walk_independently():
     d = start(m)
     single = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
     s = start(single)
-    while d.time < 1.0:
+    while d.time < 2.0:
         mujoco.mj_step(m, d)
         mujoco.mj_step(single, s)
     # Both walked, each like the robot alone (the robots do not touch each other).
