@@ -168,10 +168,7 @@ fn a_replay_of_a_candump_log_reproduces_the_recorded_torques() {
 }
 
 /// Issue 8 acceptance: the robot walks 10 s at 0.3 m/s over the CAN runtime.
-/// Measured on main a30d48a: the controller reports Fault (fall) at t = 4.39 s after 1.22 m;
-/// ignored until the walking controller (issue 5) walks 10 s.
 #[test]
-#[ignore = "controller falls at t = 4.39 s (1.22 m) over CAN on main a30d48a"]
 fn the_robot_walks_10_s_at_0_3_m_s_over_can() {
     let mut rt = runtime(Faults::default(), None);
     let report = rt.run(5000, &AtomicBool::new(false));
