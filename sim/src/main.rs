@@ -134,7 +134,7 @@ fn write(path: &Path, text: &str) -> Result<(), String> {
 fn walk_cli(options: &WalkOptions, ground_truth: bool, out: &Path) -> Result<(), String> {
     let run = walk::run(options).map_err(|e| e.to_string())?;
     walk_report::write_outputs(out, &run, ground_truth)?;
-    println!("{}", walk_report::summary_json(&run)?);
+    println!("{}", run.summary.table());
     println!(
         "wrote {}/{{summary.json, log.csv, steps.csv, fig7.png, fig8.png, fig9.png}}",
         out.display()

@@ -142,3 +142,52 @@ pub fn summarize(f: &RunFacts) -> Summary {
         qp: f.options.qp.name(),
     }
 }
+
+impl Summary {
+    /// The summary as a short table for a terminal (`slipwalk walk`, `cargo xtask demo`).
+    pub fn table(&self) -> String {
+        let opt = |v: Option<f64>, unit: &str| v.map_or("—".into(), |v| format!("{v:.3} {unit}"));
+        let pair =
+            |v: Option<[f64; 2]>| v.map_or("—".into(), |[a, b]| format!("{a:.0} / {b:.0}"));
+        let us = |s: &Option<Spread>| {
+            s.as_ref().map_or("—".into(), |s| {
+                format!(
+                    "median {:.1}, p99 {:.1}, max {:.1} µs",
+                    s.median, s.p99, s.max
+                )
+            })
+        };
+        let result = match (self.fall_reason, self.fall_time_s) {
+            (Some(reason), Some(t)) => format!("FELL at {t:.2} s ({reason:?})"),
+            _ => format!("walked {:.1} s without falling", self.duration_s),
+        };
+        [
+            format!(
+                "slipwalk walk: {} ({} robot, qp {})",
+                self.scene, self.robot, self.qp
+            ),
+            format!("  result             {result}"),
+            format!(
+                "  distance, steps    {:.2} m, {}",
+                self.distance_m, self.steps
+            ),
+            format!(
+                "  speed              desired {:.2} m/s, mean {:.3} m/s, max touchdown error {}",
+                self.desired_speed_mps,
+                self.mean_speed_mps,
+                opt(self.max_speed_error_mps, "m/s")
+            ),
+            format!(
+                "  max spring length  {}",
+                opt(self.max_spring_length_m, "m")
+            ),
+            format!("  ks1 / ks2 mean     {} N/m", pair(self.ks_mean_npm)),
+            format!("  b1 / b2 mean       {} N·s/m", pair(self.b_mean_nspm)),
+            format!("  tick               {}", us(&self.tick_us)),
+            format!("  HQP                {}", us(&self.hqp_us)),
+            format!("  Eq. 7 optimization {}", us(&self.stiffness_us)),
+            format!("  realtime factor    {:.1}", self.realtime_factor),
+        ]
+        .join("\n")
+    }
+}

@@ -3,7 +3,7 @@
 //! - `setup` installs what the project needs on a fresh machine: missing Debian packages (when
 //!   run as root), `.venv/` with the pinned Python peers of `tests/python/requirements.txt`, and
 //!   the `libmujoco.so` link that mujoco-rs builds against. Idempotent; a no-op when done.
-//! - `demo` runs the main job and prints its summary.
+//! - `demo` runs the main job — the terrain course in MuJoCo — and prints its summary.
 //! - `fmu` builds the FMU's shared library and packages `target/fmu/SlipwalkController.fmu`.
 //! - `test` runs every test: all crates' cargo tests (optimized), then packages the FMU and
 //!   runs the pytest suite (which co-simulates it).
@@ -177,6 +177,9 @@ fn cargo() -> Command {
     Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
 }
 
+/// The paper's terrain course (§4.1, Fig. 6) walked in MuJoCo, with its report in out/course.
+/// In process: the plugin path does not yet hand the controller's diagnostics (steps, springs,
+/// timings) back to the runner, and the report needs them.
 fn demo(args: &[String]) -> Result {
     run(cargo()
         .args([
@@ -186,8 +189,9 @@ fn demo(args: &[String]) -> Result {
             "-p",
             "slipwalk-sim",
             "--",
-            "slip",
+            "walk",
         ])
+        .args(["--inprocess", "--scene", "course", "--duration", "20"])
         .args(args))
 }
 
