@@ -22,8 +22,10 @@ const DEBIAN_PACKAGES: &[&str] = &[
 ];
 
 const REQUIREMENTS: &str = "tests/python/requirements.txt";
-/// Where the `libmujoco.so` link lives; `.cargo/config.toml` points mujoco-rs here.
+/// Where the `libmujoco.so` link lives (the binaries' rpath and LD_LIBRARY_PATH).
 const MUJOCO_LINK_DIR: &str = ".venv/mujoco/lib";
+/// The same directory under the name `.cargo/config.toml` gives mujoco-rs's build script.
+const MUJOCO_BUILD_LINK: &str = ".venv/mujoco/lib-from-cargo-xtask-setup";
 
 type Result<T = ()> = std::result::Result<T, String>;
 
@@ -169,6 +171,12 @@ fn link_mujoco() -> Result {
         let _ = fs::remove_file(&link);
         std::os::unix::fs::symlink(&library, &link)
             .map_err(|e| format!("cannot link {}: {e}", link.display()))?;
+    }
+    let build = root.join(MUJOCO_BUILD_LINK);
+    if fs::read_link(&build).ok().as_deref() != Some(Path::new("lib")) {
+        let _ = fs::remove_file(&build);
+        std::os::unix::fs::symlink("lib", &build)
+            .map_err(|e| format!("cannot link {}: {e}", build.display()))?;
     }
     Ok(())
 }
