@@ -3,9 +3,6 @@
 //! their Eq. 7 optimizations, swing — with allocations counted on the test's own thread and
 //! only inside `Controller::step`.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use mujoco_rs::prelude::*;
 use slipwalk::{Config, Controller};
 use slipwalk_sim::actuator_map::ActuatorMap;
@@ -13,36 +10,13 @@ use slipwalk_sim::scene;
 use slipwalk_sim::sensor_map::{self, SensorMap};
 use slipwalk_sim::walk::{self, Driver};
 
-struct Counting;
+#[path = "../../controller/tests/support/counting_alloc.rs"]
+mod counting_alloc;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    ALLOCATIONS.with(|a| a.set(a.get() + 1));
-}
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use counting_alloc::allocations;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 #[test]
 fn walking_ticks_do_not_allocate() {
