@@ -11,6 +11,7 @@ use slipwalk_sim::sensor_map::{self, JOINTS, SensorMap};
 use slipwalk_sim::walk::{self, WalkError, WalkOptions, WalkRun};
 use slipwalk_sim::walk_report;
 use slipwalk_sim::walker::Walker;
+use slipwalk_tests::Rng;
 
 fn models() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../models")
@@ -105,20 +106,6 @@ fn scenes_by_name_and_path() {
         "{message}"
     );
     assert!(scene::resolve("../biped").is_err());
-}
-
-/// SplitMix64 in [lo, hi).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
 }
 
 #[test]

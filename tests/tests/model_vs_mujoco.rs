@@ -17,7 +17,7 @@ use mujoco_rs::mujoco_c::mj_jacDot;
 use mujoco_rs::prelude::*;
 use slipwalk::model::{Foot, Jacobian2, ModelTerms, RobotModel, Vector7};
 use slipwalk::params::RobotParams;
-use slipwalk_tests::models_dir;
+use slipwalk_tests::{Rng, models_dir};
 
 const STATES: usize = 250;
 const TOLERANCE: f64 = 1e-9;
@@ -35,19 +35,12 @@ fn rel(ours: &[f64], reference: &[f64]) -> f64 {
     diff / scale
 }
 
-/// SplitMix64 in [lo, hi): deterministic states without a dependency.
-struct Rng(u64);
+/// Random states for the comparison.
+trait States {
+    fn state(&mut self) -> (Vector7, Vector7);
+}
 
-impl Rng {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-
+impl States for Rng {
     /// Hip x in [-1, 1] m, z in [0.2, 1.2] m, angles in [-π, π], q̇ in [-3, 3].
     fn state(&mut self) -> (Vector7, Vector7) {
         let pi = std::f64::consts::PI;
