@@ -30,7 +30,9 @@
   Euler integrator, no joint armature, damping or friction loss (so qfrc_bias is exactly the
   rigid-body bias h(q, q̇) of Eq. 12 and mj_fullM exactly D(q)). Actuators are plain torque
   motors, gear 1, limited to ±100 N·m (§4.1). Feet: spheres of radius 1 cm, friction 0.7
-  (§4.1), priority 1 so that their friction wins over the terrain's. Collision bits: robot
+  (§4.1), priority 1 so that their friction wins over the terrain's, contact solref 0.002 s
+  (stiffer than MuJoCo's 0.02 s default: a stance foot sinks and slides less under the
+  whole-body controller's rigid-contact assumption). Collision bits: robot
   geoms have contype 2 / conaffinity 1, so they touch terrain (default contype = conaffinity = 1)
   but never each other; leg links are visual only (the paper's robot is point-footed); the
   torso collides with terrain so that a fall looks like one.
