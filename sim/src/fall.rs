@@ -20,6 +20,17 @@ pub enum FallReason {
     ControllerFault,
 }
 
+impl std::fmt::Display for FallReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::TorsoContact => "the torso touched the ground",
+            Self::Pitch => "the torso pitched beyond 57°",
+            Self::Height => "the hip sank below half its standing height",
+            Self::ControllerFault => "the controller reported a fault",
+        })
+    }
+}
+
 /// Hip height above the lower foot (m).
 pub fn clearance(s: &TrueState) -> f64 {
     s.hip[1] - s.feet[0][1].min(s.feet[1][1])

@@ -11,6 +11,7 @@ use slipwalk_sim::push::Push;
 use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
+use slipwalk_sim::walk_video::VideoSettings;
 use slipwalk_sim::{csv, scene, stats, walk_report};
 
 #[derive(Parser)]
@@ -37,9 +38,10 @@ enum Command {
     /// Walk a MuJoCo scene with the controller at 500 Hz (§4.1; Figs. 7–9).
     ///
     /// Writes DIR/summary.json, log.csv (per tick), steps.csv (per touchdown), fig7.png
-    /// (stiffness, damping, spring length, CoM velocity), fig8.png (step period) and fig9.png
-    /// (step length). The controller reads only the scene's sensors; metrics use MuJoCo's
-    /// true state.
+    /// (stiffness, damping, spring length, CoM velocity), fig8.png (step period), fig9.png
+    /// (step length), report.html (all of it on one self-contained page) and, with --video,
+    /// walk.gif. The controller reads only the scene's sensors; metrics use MuJoCo's true
+    /// state.
     Walk {
         /// A scene name in models/scenes (flat, course, push, large/course, ...) or a path
         /// to an MJCF file that includes the robot and adds terrain.
@@ -79,6 +81,14 @@ enum Command {
         /// from the plugin's <config>.
         #[arg(long)]
         inprocess: bool,
+        /// Render the run offscreen (EGL; Mesa's llvmpipe works without a GPU) to DIR/walk.gif
+        /// through the robot's `side` camera, with speed, phase and ks overlaid; embedded in
+        /// report.html. Without it no GL context is made.
+        #[arg(long)]
+        video: bool,
+        /// The video's size and frame rate, WIDTHxHEIGHT[@FPS] (FPS divides 100).
+        #[arg(long, value_name = "WxH[@FPS]", default_value = "480x270@25")]
+        video_size: VideoSettings,
     },
 }
 
@@ -96,6 +106,8 @@ fn main() -> ExitCode {
             ground_truth,
             out,
             inprocess,
+            video,
+            video_size,
         } => scene::resolve(&scene)
             .map_err(|e| e.to_string())
             .and_then(|scene| {
@@ -113,6 +125,7 @@ fn main() -> ExitCode {
                     noise,
                     qp,
                     progress: true,
+                    video: video.then_some(video_size),
                     ..WalkOptions::new(scene)
                 };
                 walk_cli(&options, ground_truth, &out)
@@ -133,12 +146,23 @@ fn write(path: &Path, text: &str) -> Result<(), String> {
 
 fn walk_cli(options: &WalkOptions, ground_truth: bool, out: &Path) -> Result<(), String> {
     let run = walk::run(options).map_err(|e| e.to_string())?;
-    walk_report::write_outputs(out, &run, ground_truth)?;
+    let files = walk_report::write_outputs(out, &run, ground_truth)?;
     println!("{}", walk_report::summary_json(&run)?);
-    println!(
-        "wrote {}/{{summary.json, log.csv, steps.csv, fig7.png, fig8.png, fig9.png}}",
-        out.display()
-    );
+    if let Some(v) = &run.summary.video {
+        println!(
+            "video: {} frames of {}x{} at {} fps, rendered at {:.1} frames/s \
+             (render {:.1} s, overlay + encode {:.1} s), {:.2} MB",
+            v.frames,
+            v.width,
+            v.height,
+            v.fps,
+            v.render_fps,
+            v.render_s,
+            v.encode_s,
+            v.bytes as f64 / 1e6
+        );
+    }
+    println!("wrote {}/{{{}}}", out.display(), files.join(", "));
     Ok(())
 }
 

@@ -30,6 +30,7 @@ use crate::scene::Scene;
 use crate::sensor_map::{self, SensorMap};
 use crate::sensor_noise::{NoiseSigmas, SensorNoise};
 use crate::walk_summary::{self, Summary};
+use crate::walk_video::{Video, VideoRecorder, VideoSettings};
 use crate::walker::Walker;
 
 /// The controller period (s), paper §1.
@@ -64,6 +65,8 @@ pub struct WalkOptions {
     pub qp: QpBackend,
     /// Show a progress bar on stderr for runs longer than a few seconds.
     pub progress: bool,
+    /// Render the run offscreen ([`crate::walk_video`]); `None`: no GL context at all.
+    pub video: Option<VideoSettings>,
 }
 
 impl WalkOptions {
@@ -79,6 +82,7 @@ impl WalkOptions {
             noise: None,
             qp: QpBackend::default(),
             progress: false,
+            video: None,
         }
     }
 }
@@ -109,6 +113,8 @@ pub enum WalkError {
     Robot(f64),
     /// The walker could not be made (e.g. an invalid controller configuration).
     Walker(String),
+    /// `--video` could not render or encode.
+    Video(String),
 }
 
 impl std::fmt::Display for WalkError {
@@ -129,6 +135,7 @@ impl std::fmt::Display for WalkError {
                 Robot::Large.mass()
             ),
             Self::Walker(m) => write!(f, "controller: {m}"),
+            Self::Video(m) => write!(f, "--video: {m}"),
         }
     }
 }
@@ -184,6 +191,8 @@ pub struct WalkRun {
     pub summary: Summary,
     pub ticks: Vec<TickRecord>,
     pub steps: Vec<StepRecord>,
+    /// With [`WalkOptions::video`].
+    pub video: Option<Video>,
 }
 
 /// Physics steps per control tick: `round(0.002 / dt)`, which must be exact.
@@ -410,6 +419,14 @@ where
     let start = truth.read(&mut data);
     let falls = FallDetector::new(&start);
     let torso = truth.torso_body();
+    let mut recorder = options
+        .video
+        .map(|v| {
+            let distance = options.speed * options.duration;
+            VideoRecorder::new(&model, v, torso, start.com[1], distance, options.speed)
+        })
+        .transpose()
+        .map_err(WalkError::Video)?;
 
     let n_ticks = (options.duration / CONTROL_PERIOD).round() as usize;
     let bar = progress_bar(options, n_ticks);
@@ -435,16 +452,7 @@ where
         let reason = falls
             .check(&state)
             .or_else(|| (out.status == Status::Fault).then_some(FallReason::ControllerFault));
-        let mut push_force = 0.0;
-        if reason.is_none() {
-            for _ in 0..substeps {
-                data.xfrc_applied_mut()[torso][0] =
-                    push::force(&options.pushes, data.time(), timestep);
-                push_force += data.xfrc_applied()[torso][0] / substeps as f64;
-                data.step();
-            }
-        }
-        ticks.push(TickRecord {
+        let mut record = TickRecord {
             time,
             sensors: input,
             torque: out.torque,
@@ -452,8 +460,22 @@ where
             diagnostics: out.diagnostics,
             truth: state,
             tick_us,
-            push_force,
-        });
+            push_force: 0.0,
+        };
+        if let Some(recorder) = recorder.as_mut() {
+            recorder
+                .capture(&mut data, &record, reason)
+                .map_err(WalkError::Video)?;
+        }
+        if reason.is_none() {
+            for _ in 0..substeps {
+                data.xfrc_applied_mut()[torso][0] =
+                    push::force(&options.pushes, data.time(), timestep);
+                record.push_force += data.xfrc_applied()[torso][0] / substeps as f64;
+                data.step();
+            }
+        }
+        ticks.push(record);
         if let Some(reason) = reason {
             fall = Some((reason, time));
             break;
@@ -462,11 +484,18 @@ where
             bar.set_position(k as u64);
         }
     }
-    let wall_s = wall.elapsed().as_secs_f64();
+    let video = recorder
+        .map(VideoRecorder::finish)
+        .transpose()
+        .map_err(WalkError::Video)?;
+    let video_s = video
+        .as_ref()
+        .map_or(0.0, |v| v.stats.render_s + v.stats.encode_s);
+    let wall_s = wall.elapsed().as_secs_f64() - video_s;
     bar.finish_and_clear();
     data.forward();
     let end = truth.read(&mut data);
-    let summary = walk_summary::summarize(&walk_summary::RunFacts {
+    let mut summary = walk_summary::summarize(&walk_summary::RunFacts {
         options,
         robot,
         timestep,
@@ -481,10 +510,12 @@ where
         steps: &steps,
         wall_s,
     });
+    summary.video = video.as_ref().map(|v| v.stats.clone());
     Ok(WalkRun {
         summary,
         ticks,
         steps,
+        video,
     })
 }
 

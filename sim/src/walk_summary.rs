@@ -12,7 +12,9 @@
 //! - `tick_us`: the walker's step as timed by the runner; `hqp_us`: the walker's own QP time
 //!   (ticks that report one);
 //!   `stiffness_us`: the touchdown optimizations' solve time; each {median, p99, max}.
-//! - `realtime_factor`: simulated time / wall time of the whole loop.
+//! - `realtime_factor`: simulated time / wall time of the loop, less the video's rendering.
+//! - `video`: with `--video`, the video's frames, size and rendering rate
+//!   ([`crate::walk_video::VideoStats`]).
 
 use crate::fall::FallReason;
 use crate::ground_truth::TrueState;
@@ -21,6 +23,7 @@ use crate::robot_preset::Robot;
 use crate::sensor_noise::NoiseSigmas;
 use crate::stats::{self, Spread};
 use crate::walk::{StepRecord, TickRecord, WalkOptions};
+use crate::walk_video::VideoStats;
 
 /// Touchdowns of the start-up (§4.1).
 pub const STARTUP_STEPS: usize = 3;
@@ -61,6 +64,7 @@ pub struct Summary {
     pub noise: Option<NoiseSummary>,
     pub pushes: Vec<Push>,
     pub qp: &'static str,
+    pub video: Option<VideoStats>,
 }
 
 /// Everything [`summarize`] reads.
@@ -140,5 +144,6 @@ pub fn summarize(f: &RunFacts) -> Summary {
         noise: f.sigmas.map(|(seed, sigmas)| NoiseSummary { seed, sigmas }),
         pushes: f.options.pushes.clone(),
         qp: f.options.qp.name(),
+        video: None,
     }
 }

@@ -44,7 +44,10 @@ fn flat_20_s_without_falling() {
     }
     assert_walked(&walk("flat", 0.3, |o| o.noise = Some(1)));
     let large = walk("large/flat", 0.3, |_| {});
-    assert_eq!(large.summary.robot, slipwalk_sim::robot_preset::Robot::Large);
+    assert_eq!(
+        large.summary.robot,
+        slipwalk_sim::robot_preset::Robot::Large
+    );
     assert_walked(&large);
 }
 
