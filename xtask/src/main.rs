@@ -13,12 +13,18 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 /// Debian packages the build and tests need: libclang for the `fmi` crate's bindgen,
-/// pkg-config and fontconfig for the plots, a font to label them.
+/// pkg-config and fontconfig for the plots, a font to label them; EGL and Mesa's drivers
+/// (llvmpipe without a GPU) for `slipwalk walk --video`; Chromium to open `report.html` in a
+/// test.
 const DEBIAN_PACKAGES: &[&str] = &[
     "libclang-dev",
     "pkg-config",
     "libfontconfig1-dev",
     "fonts-dejavu-core",
+    "libegl1",
+    "libegl-mesa0",
+    "libgl1-mesa-dri",
+    "chromium",
 ];
 
 const REQUIREMENTS: &str = "tests/python/requirements.txt";
