@@ -121,6 +121,8 @@ struct Step {
     /// Where the swing foot's target stood when its landing time ran out: a late foot goes
     /// straight down from there instead of chasing the CoM.
     landing_x: Option<f64>,
+    /// Where the CoM height reference of a late touchdown starts its descent (time, height).
+    late_height: Option<(f64, f64)>,
     contact_ticks: u32,
 }
 
@@ -359,6 +361,7 @@ impl Gait {
                 self.params.late_descent_speed,
             ),
             landing_x: None,
+            late_height: None,
             contact_ticks: 0,
         });
     }
@@ -367,11 +370,24 @@ impl Gait {
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
-        let com = PointReference {
+        let mut com = PointReference {
             position: step.foot + s.position,
             velocity: s.velocity,
             acceleration: s.acceleration,
         };
+        // A late touchdown (§2.4): the SLIP goes on with the current spring, but its CoM runs
+        // ahead of the robot's (whose CoM x is not tracked in single support, see `wbc`), its
+        // leg lengthens toward l_slack and its vertical force fades, which would unload the
+        // stance foot. From the landing time on, the CoM instead comes down with the swing foot
+        // (at the late descent speed), so the stance leg stays loaded and the swing leg can
+        // reach the lower ground.
+        if s.time >= step.swing.duration() {
+            let (t0, height) = *step.late_height.get_or_insert((s.time, com.position.y));
+            let speed = self.params.late_descent_speed;
+            com.position.y = height - speed * (s.time - t0);
+            com.velocity.y = -speed;
+            com.acceleration.y = 0.0;
+        }
         // Eq. 5 from the estimated CoM state relative to the stance foot (§4.1).
         let rel = terms.com.position - step.foot;
         let v = terms.com.velocity;
