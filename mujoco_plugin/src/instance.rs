@@ -18,7 +18,10 @@ use crate::sensor_noise::{NoiseSigmas, SensorNoise};
 /// The controller period (s), paper §1.
 pub const CONTROL_PERIOD: f64 = 0.002;
 
-/// An instance's state (lives in `d->plugin_data[instance]`).
+/// An instance's state (lives in `d->plugin_data[instance]`). `Clone` copies all of it —
+/// the controller's estimator, gait and QP state, the schedule, the held torque and the noise
+/// generator — so a clone continues exactly as the original would (`mj_copyData`).
+#[derive(Clone)]
 pub struct Instance {
     controller: Controller,
     binding: Binding,
@@ -56,13 +59,6 @@ impl Instance {
         self.noise = self
             .noise_seed
             .map(|seed| SensorNoise::new(seed, NoiseSigmas::for_weight(self.binding.weight)));
-    }
-
-    /// Copy everything but the controller's internal state from `src` (see the crate docs).
-    pub fn copy_schedule_from(&mut self, src: &Instance) {
-        self.next_tick = src.next_tick;
-        self.last = src.last;
-        self.noise.clone_from(&src.noise);
     }
 
     /// After the sensors: step the controller if a control period has begun.

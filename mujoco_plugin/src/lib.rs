@@ -12,9 +12,10 @@
 //!   `init` returns −1 (the host's compile fails: Python `ValueError`, mujoco-rs `Err`).
 //!   Every callback runs inside `catch_unwind`; nothing calls `mju_error`.
 //! - State per instance in `d->plugin_data`; no global mutable state.
-//! - `mj_copyData`: the copy gets its own instance (made by its `init`) with the source's
-//!   schedule, held torque and noise generator; the controller's internal state (estimator,
-//!   gait phase, spring) is *not* copied because `slipwalk::Controller` is not `Clone` yet.
+//! - `mj_copyData`: the destination keeps its own instance (MuJoCo keeps `dest->plugin_data`;
+//!   its `init` made it) and `copy` overwrites it with a clone of the source's: controller
+//!   (estimator, gait phase, spring, QP state), schedule, held torque and noise generator. The
+//!   copy then continues exactly as the source would, and independently of it.
 //! - `opt.disableactuator`: if the group of one of its actuators is disabled the instance
 //!   neither steps nor writes (so a scene with the plugin also runs the in-process path).
 
@@ -153,13 +154,17 @@ unsafe extern "C" fn copy(
     instance: c_int,
 ) {
     guarded("copy", (), || {
-        // SAFETY: both are data of the model; src's instance is only read.
+        // SAFETY: both are data of the model; src's instance is only read, dest's slot holds 0
+        // or dest's own Box<Instance> (never src's: MuJoCo keeps dest's plugin_data).
         unsafe {
-            let from = instance_mut(src as *mut mjData, instance).map(|i| i as *const Instance);
-            if let (Some(to), Some(from)) = (instance_mut(dest, instance), from)
-                && !std::ptr::eq(to, from)
-            {
-                to.copy_schedule_from(&*from);
+            let Some(from) = instance_mut(src as *mut mjData, instance).map(|i| &*i) else {
+                return;
+            };
+            let slot = (*dest).plugin_data.add(instance as usize);
+            match (*slot as *mut Instance).as_mut() {
+                Some(to) if std::ptr::eq(to, from) => {}
+                Some(to) => to.clone_from(from),
+                None => *slot = Box::into_raw(Box::new(from.clone())) as usize,
             }
         }
     })

@@ -128,6 +128,38 @@ def test_copydata_is_independent():
     del c
 
 
+def walk_to(m, d, t: float) -> None:
+    while d.time < t - 0.5 * m.opt.timestep:
+        mujoco.mj_step(m, d)
+
+
+def test_copydata_mid_walk_continues_identically_and_independently():
+    """A copy at 3 s carries the whole controller (estimator, gait, spring, held torque): it
+    walks on exactly as the source does; perturbing one copy changes nothing in the other."""
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    d, ref = start(m), start(m)
+    walk_to(m, d, 3.0)
+    walk_to(m, ref, 3.0)
+    assert d.qpos[0] > 0.3 and d.qpos[1] > 0.3  # walking, not standing
+    same, perturbed = mujoco.MjData(m), mujoco.MjData(m)
+    walk_to(m, same, 0.5)  # a destination whose own controller has state of its own
+    mujoco.mj_copyData(same, m, d)
+    mujoco.mj_copyData(perturbed, m, d)
+    perturbed.qvel[0] += 0.1  # a forward shove of the base
+    diverged = False
+    while d.time < 4.0:
+        for data in (d, ref, same, perturbed):
+            mujoco.mj_step(m, data)
+        np.testing.assert_array_equal(same.qpos, d.qpos)
+        np.testing.assert_array_equal(same.qvel, d.qvel)
+        np.testing.assert_array_equal(same.actuator_force, d.actuator_force)
+        np.testing.assert_array_equal(d.qpos, ref.qpos)  # the copies never act on the source
+        diverged |= not np.array_equal(perturbed.actuator_force, d.actuator_force)
+    assert diverged, "the perturbed copy's controller did not react"
+    assert np.abs(perturbed.qpos - d.qpos).max() > 1e-3
+    assert perturbed.qpos[1] > 0.3 and d.qpos[1] > 0.3
+
+
 def two_robots() -> str:
     robot = (MODELS / "biped.xml").read_text()
     robot = re.sub(r"<!--.*?-->", "", robot, flags=re.S)
