@@ -437,14 +437,14 @@ pub unsafe extern "C" fn fmi2SetString(
 
 // ---------------------------------------------------------------- FMU state
 
-/// Stores `record` in `*state`, reusing an FMUstate the master passes back.
-unsafe fn store(state: *mut Fmi2FmuState, record: crate::slave::Record) {
+/// Stores `saved` in `*state`, reusing an FMUstate the master passes back.
+unsafe fn store(state: *mut Fmi2FmuState, saved: crate::slave::SavedState) {
     // SAFETY: `state` is non-null (checked by the callers); `*state` is NULL or ours.
     unsafe {
         if (*state).is_null() {
-            *state = Box::into_raw(Box::new(FmuState::new(record))) as Fmi2FmuState;
+            *state = Box::into_raw(Box::new(FmuState::new(saved))) as Fmi2FmuState;
         } else {
-            (*(*state as *mut FmuState)).0 = record;
+            (*(*state as *mut FmuState)).0 = saved;
         }
     }
 }
@@ -456,7 +456,11 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: Fmi2Component, state: *mut Fmi2FmuSt
             if state.is_null() {
                 return refuse("FMUstate is NULL");
             }
-            unsafe { store(state, i.slave.snapshot()) };
+            // SAFETY: `state` is non-null; `*state` is NULL or an FMUstate of this FMU.
+            match unsafe { (*state as *mut FmuState).as_mut() } {
+                Some(saved) => i.slave.snapshot_into(&mut saved.0),
+                None => unsafe { store(state, i.slave.snapshot()) },
+            }
             Ok(())
         })
     }))
@@ -471,7 +475,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: Fmi2Component, state: Fmi2FmuState) 
             let Some(s) = (unsafe { (state as *const FmuState).as_ref() }) else {
                 return refuse("FMUstate is NULL");
             };
-            Ok(i.slave.restore(&s.0)?)
+            i.slave.restore(&s.0);
+            Ok(())
         })
     }))
     .unwrap_or(Fmi2Status::Fatal)

@@ -5,7 +5,7 @@ use std::ffi::{CStr, CString, c_char};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::ffi_types::{Fmi2CallbackFunctions, Fmi2Status};
-use crate::slave::Slave;
+use crate::slave::{SavedState, Slave};
 
 static LIVE_INSTANCES: AtomicUsize = AtomicUsize::new(0);
 static LIVE_STATES: AtomicUsize = AtomicUsize::new(0);
@@ -21,12 +21,12 @@ pub fn live_states() -> usize {
 }
 
 /// An FMUstate: a boxed snapshot, counted while alive.
-pub struct FmuState(pub crate::slave::Record);
+pub struct FmuState(pub SavedState);
 
 impl FmuState {
-    pub fn new(record: crate::slave::Record) -> Self {
+    pub fn new(saved: SavedState) -> Self {
         LIVE_STATES.fetch_add(1, Ordering::SeqCst);
-        Self(record)
+        Self(saved)
     }
 }
 

@@ -3,7 +3,7 @@
 //! - [`export`]: the 34 `fmi2*` common and co-simulation functions (C ABI), the state checks
 //!   and logging, no panic across the ABI;
 //! - [`slave`]: one instance in safe Rust — variables, transitions, 2 ms ticks in a
-//!   communication step of any length, FMUstate snapshot and restore;
+//!   communication step of any length, FMUstate (a controller clone) and restore;
 //! - [`variables`]: the interface table everything else is generated from;
 //! - [`model_description`]: modelDescription.xml, the interface-derived GUID, index.html;
 //! - [`snapshot`]: the serialized FMUstate;
@@ -21,4 +21,4 @@ pub mod variables;
 
 pub use instance::{live_instances, live_states};
 pub use model_description::{MODEL_IDENTIFIER, guid, model_description};
-pub use slave::{CONTROL_PERIOD, FmuError, Slave};
+pub use slave::{CONTROL_PERIOD, FmuError, SavedState, Slave};

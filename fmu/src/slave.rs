@@ -7,6 +7,14 @@
 //!
 //! Non-finite inputs and parameters are refused by `fmi2SetReal` (`fmi2Error`, the previous
 //! values stay), so the core never sees them.
+//!
+//! An FMUstate ([`SavedState`]) holds a clone of the controller: `fmi2SetFMUstate` restores it
+//! without re-running anything. Only its byte form needs more: the core has no byte form of
+//! its own (its QP solver state is not data), so a serialized state carries the inputs of every
+//! tick since initialization ([`Slave::log`]) and deserializing replays them into a fresh
+//! controller (deterministic: bit-identical to the original). That input log is why `doStep`
+//! still appends 105 bytes per tick; with a stopTime it is reserved at initialization and
+//! `doStep` does not allocate, without one it grows by doubling.
 
 use slipwalk::{Config, ConfigError, Controller, Sensors};
 use std::fmt;
@@ -73,9 +81,8 @@ impl fmt::Display for FmuError {
 
 impl std::error::Error for FmuError {}
 
-/// Everything of an instance but the controller: what an FMUstate copies. The controller's
-/// state is reproduced by replaying `history` (the core has no snapshot of its own).
-#[derive(Debug, Clone, PartialEq)]
+/// Everything of an instance but the controller and the input log.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Record {
     pub state: State,
     pub parameters: Parameters,
@@ -86,8 +93,8 @@ pub struct Record {
     pub time: f64,
     /// Whether `fmi2ExitInitializationMode` built the controller.
     pub initialized: bool,
-    /// The sensors of every tick run since initialization.
-    pub history: Vec<Sensors>,
+    /// Ticks run since initialization.
+    pub ticks: u64,
 }
 
 impl Default for Record {
@@ -101,8 +108,45 @@ impl Default for Record {
             stop_time: None,
             time: 0.0,
             initialized: false,
-            history: Vec::new(),
+            ticks: 0,
         }
+    }
+}
+
+/// What an FMUstate holds: the record, a clone of the controller and the input log.
+#[derive(Debug, Clone)]
+pub struct SavedState {
+    pub record: Record,
+    controller: Option<Controller>,
+    pub log: Vec<Sensors>,
+}
+
+impl SavedState {
+    /// The state of a slave that ran the ticks of `log` with `record`'s parameters: a fresh
+    /// controller replays them (a deserialized FMUstate).
+    pub fn replay(record: Record, log: Vec<Sensors>) -> Result<Self, FmuError> {
+        if log.len() as u64 != record.ticks || (!record.initialized && record.ticks > 0) {
+            return Err(FmuError::BadState(format!(
+                "{} logged ticks for {} ticks run",
+                log.len(),
+                record.ticks
+            )));
+        }
+        let controller = if record.initialized {
+            let mut c = Controller::new(record.parameters.apply(Config::paper()))
+                .map_err(|e| FmuError::BadState(e.to_string()))?;
+            for s in &log {
+                c.step(s);
+            }
+            Some(c)
+        } else {
+            None
+        };
+        Ok(Self {
+            record,
+            controller,
+            log,
+        })
     }
 }
 
@@ -111,6 +155,8 @@ impl Default for Record {
 pub struct Slave {
     record: Record,
     controller: Option<Controller>,
+    /// The sensors of every tick run since initialization (for the byte form only).
+    log: Vec<Sensors>,
 }
 
 fn variable(vr: u32, kind: Kind) -> Result<&'static Variable, FmuError> {
@@ -164,11 +210,12 @@ impl Slave {
         self.controller = Some(controller);
         r.initialized = true;
         r.time = r.start_time;
-        r.history.clear();
+        r.ticks = 0;
+        self.log.clear();
         // A run of known length does not allocate while it steps.
         if let Some(stop) = r.stop_time {
             let ticks = ((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize + 1;
-            r.history.reserve(ticks.min(1 << 24));
+            self.log.reserve(ticks.min(1 << 24));
         }
         r.state = State::StepComplete;
         Ok(())
@@ -288,37 +335,39 @@ impl Slave {
     }
 
     fn next_tick_time(&self) -> f64 {
-        self.record.start_time + self.record.history.len() as f64 * CONTROL_PERIOD
+        self.record.start_time + self.record.ticks as f64 * CONTROL_PERIOD
     }
 
     fn tick(&mut self) {
         let sensors = self.record.inputs.sensors(self.next_tick_time());
-        self.record.history.push(sensors);
+        self.log.push(sensors);
+        self.record.ticks += 1;
         if let Some(c) = self.controller.as_mut() {
             self.record.outputs = Outputs::from_actuation(&c.step(&sensors));
         }
     }
 
     /// A copy of the instance's state (fmi2GetFMUstate).
-    pub fn snapshot(&self) -> Record {
-        self.record.clone()
+    pub fn snapshot(&self) -> SavedState {
+        SavedState {
+            record: self.record,
+            controller: self.controller.clone(),
+            log: self.log.clone(),
+        }
     }
 
-    /// Back to `record` (fmi2SetFMUstate): a fresh controller replays its ticks.
-    pub fn restore(&mut self, record: &Record) -> Result<(), FmuError> {
-        let controller = if record.initialized {
-            let mut c = Controller::new(record.parameters.apply(Config::paper()))
-                .map_err(|e| FmuError::BadState(e.to_string()))?;
-            for s in &record.history {
-                c.step(s);
-            }
-            Some(c)
-        } else {
-            None
-        };
-        self.controller = controller;
-        self.record.clone_from(record);
-        Ok(())
+    /// [`Slave::snapshot`] into `saved`, reusing its allocations (an FMUstate passed back).
+    pub fn snapshot_into(&self, saved: &mut SavedState) {
+        saved.record = self.record;
+        saved.controller.clone_from(&self.controller);
+        saved.log.clone_from(&self.log);
+    }
+
+    /// Back to `saved` (fmi2SetFMUstate): its controller is cloned, nothing is re-run.
+    pub fn restore(&mut self, saved: &SavedState) {
+        self.record = saved.record;
+        self.controller.clone_from(&saved.controller);
+        self.log.clone_from(&saved.log);
     }
 
     /// The last tick's outputs.
@@ -343,19 +392,54 @@ mod tests {
     fn a_step_runs_the_ticks_that_fall_in_it_and_carries_the_rest() {
         let mut s = running();
         s.do_step(0.0, 0.003).unwrap(); // ticks at 0 and 2 ms
-        assert_eq!(s.record.history.len(), 2);
+        assert_eq!(s.log.len(), 2);
         s.do_step(0.003, 0.003).unwrap(); // tick at 4 ms
-        assert_eq!(s.record.history.len(), 3);
+        assert_eq!(s.log.len(), 3);
         s.do_step(0.006, 0.0005).unwrap(); // 6 ms
         s.do_step(0.0065, 0.0005).unwrap(); // none
-        assert_eq!(s.record.history.len(), 4);
-        let times: Vec<f64> = s.record.history.iter().map(|x| x.time).collect();
+        assert_eq!(s.log.len(), 4);
+        let times: Vec<f64> = s.log.iter().map(|x| x.time).collect();
         assert_eq!(times, [0.0, 0.002, 0.004, 0.006]);
         for _ in 0..1000 {
             let t = s.time();
             s.do_step(t, CONTROL_PERIOD).unwrap();
         }
-        assert_eq!(s.record.history.len(), 1004);
+        assert_eq!(s.log.len(), 1004);
+    }
+
+    /// `n` steps of 2 ms with swaying joint inputs; the hip torques after each.
+    fn sway(s: &mut Slave, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|_| {
+                let t = s.time();
+                s.set_reals(&[15], &[-0.5 + 0.02 * (7.0 * t).sin()])
+                    .unwrap();
+                s.do_step(t, CONTROL_PERIOD).unwrap();
+                s.outputs().real[0]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_saved_state_restores_any_number_of_times_and_replays_to_the_same_controller() {
+        let mut s = running();
+        sway(&mut s, 150);
+        let saved = s.snapshot();
+        let ahead = sway(&mut s, 100);
+        for _ in 0..2 {
+            s.restore(&saved);
+            assert_eq!(s.time(), saved.record.time);
+            assert_eq!(sway(&mut s, 100), ahead);
+        }
+        let replayed = SavedState::replay(saved.record, saved.log.clone()).unwrap();
+        s.restore(&replayed);
+        assert_eq!(sway(&mut s, 100), ahead);
+        let mut short = saved.log.clone();
+        short.pop();
+        assert!(matches!(
+            SavedState::replay(saved.record, short),
+            Err(FmuError::BadState(_))
+        ));
     }
 
     #[test]
@@ -372,7 +456,7 @@ mod tests {
                 Err(true)
             );
         }
-        assert!(s.record.history.is_empty());
+        assert!(s.log.is_empty() && s.record.ticks == 0);
     }
 
     #[test]

@@ -1,10 +1,11 @@
 //! The byte form of an FMUstate (fmi2SerializeFMUstate): a tagged, versioned, little-endian
-//! dump of a [`Record`] that [`from_bytes`] checks completely before it is restored.
+//! dump of a [`SavedState`]'s record and input log that [`from_bytes`] checks completely, then
+//! replays into a fresh controller (the core has no byte form; see [`crate::slave`]).
 
 use slipwalk::Sensors;
 
 use crate::model_description::guid;
-use crate::slave::{FmuError, Record};
+use crate::slave::{FmuError, Record, SavedState};
 use crate::state_machine::State;
 use crate::variables::{N_PARAMETERS, N_REAL_INPUTS, N_REAL_OUTPUTS};
 
@@ -34,8 +35,9 @@ impl Writer {
 }
 
 /// Bytes of a state.
-pub fn to_bytes(r: &Record) -> Vec<u8> {
-    let mut w = Writer(Vec::with_capacity(128 + r.history.len() * 105));
+pub fn to_bytes(saved: &SavedState) -> Vec<u8> {
+    let r = &saved.record;
+    let mut w = Writer(Vec::with_capacity(128 + saved.log.len() * 105));
     w.0.extend_from_slice(MAGIC);
     w.0.extend_from_slice(guid().as_bytes());
     w.u8(r.state as u8);
@@ -55,8 +57,8 @@ pub fn to_bytes(r: &Record) -> Vec<u8> {
     w.f64(r.start_time);
     w.f64(r.stop_time.unwrap_or(0.0));
     w.f64(r.time);
-    w.u64(r.history.len() as u64);
-    for s in &r.history {
+    w.u64(saved.log.len() as u64);
+    for s in &saved.log {
         w.sensors(s);
     }
     w.0
@@ -120,7 +122,7 @@ impl Reader<'_> {
 }
 
 /// A state from bytes written by [`to_bytes`] of an FMU with the same interface.
-pub fn from_bytes(bytes: &[u8]) -> Result<Record, FmuError> {
+pub fn from_bytes(bytes: &[u8]) -> Result<SavedState, FmuError> {
     let mut r = Reader(bytes);
     if r.take(MAGIC.len())? != MAGIC {
         return Err(FmuError::BadState("not a slipwalk FMU state".into()));
@@ -148,8 +150,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Record, FmuError> {
             "{n} ticks do not fit the buffer"
         )));
     }
-    let history = (0..n).map(|_| r.sensors()).collect::<Result<Vec<_>, _>>()?;
-    Ok(Record {
+    let log = (0..n).map(|_| r.sensors()).collect::<Result<Vec<_>, _>>()?;
+    let record = Record {
         state,
         parameters: crate::variables::Parameters { values: parameters },
         inputs: crate::variables::Inputs {
@@ -164,8 +166,9 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Record, FmuError> {
         stop_time: has_stop.then_some(stop_time),
         time,
         initialized,
-        history,
-    })
+        ticks: n as u64,
+    };
+    SavedState::replay(record, log)
 }
 
 #[cfg(test)]
@@ -182,9 +185,11 @@ mod tests {
         s.enter_initialization_mode();
         s.exit_initialization_mode().unwrap();
         s.do_step(0.5, 0.011).unwrap();
-        let record = s.snapshot();
-        let bytes = to_bytes(&record);
-        assert_eq!(from_bytes(&bytes).unwrap(), record);
+        let saved = s.snapshot();
+        let bytes = to_bytes(&saved);
+        let back = from_bytes(&bytes).unwrap();
+        assert_eq!((back.record, &back.log), (saved.record, &saved.log));
+        assert_eq!(to_bytes(&back), bytes);
         for cut in [0, 7, 20, bytes.len() - 1] {
             assert!(from_bytes(&bytes[..cut]).is_err(), "{cut}");
         }
