@@ -5,7 +5,7 @@ use slipwalk_can::bus::SocketBus;
 use slipwalk_can::candump::CandumpLog;
 use slipwalk_can::clock::{self, MonotonicClock};
 use slipwalk_can::cycle_log::CycleLog;
-use slipwalk_can::{Master, RobotConfig, Runtime, bus_load, replay};
+use slipwalk_can::{Master, RobotConfig, Runtime, bus_load, replay, timing};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -47,6 +47,16 @@ enum Command {
         #[arg(long)]
         config: PathBuf,
     },
+    /// The loop's schedule alone (no bus): wake-up lateness of absolute-deadline sleeps on
+    /// the monotonic clock, with SCHED_FIFO and mlockall where permitted.
+    Jitter {
+        #[arg(long, default_value_t = 5000)]
+        cycles: u64,
+        #[arg(long, default_value_t = 2000)]
+        period_us: u64,
+        #[arg(long, default_value_t = 80)]
+        priority: i32,
+    },
     /// Bits per cycle of the configured mapping with worst-case stuffing.
     BusLoad {
         #[arg(long)]
@@ -58,6 +68,18 @@ static STOP: AtomicBool = AtomicBool::new(false);
 
 extern "C" fn on_sigint(_: libc::c_int) {
     STOP.store(true, Ordering::Relaxed);
+}
+
+/// SCHED_FIFO and mlockall, with a warning for what was refused.
+fn warn_realtime(priority: i32) -> clock::RealtimeStatus {
+    let rt = clock::realtime(priority);
+    if let Err(e) = &rt.fifo {
+        eprintln!("slipwalk-can: WARNING: no SCHED_FIFO ({e}); deadlines may be missed");
+    }
+    if let Err(e) = &rt.mlock {
+        eprintln!("slipwalk-can: WARNING: mlockall failed ({e}); page faults may stall the loop");
+    }
+    rt
 }
 
 fn run(cli: Cli) -> Result<(), String> {
@@ -85,15 +107,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 .transpose()?;
             // SAFETY: installs an async-signal-safe handler (one atomic store).
             unsafe { libc::signal(libc::SIGINT, on_sigint as *const () as libc::sighandler_t) };
-            let rt = clock::realtime(priority);
-            if let Err(e) = &rt.fifo {
-                eprintln!("slipwalk-can: WARNING: no SCHED_FIFO ({e}); deadlines may be missed");
-            }
-            if let Err(e) = &rt.mlock {
-                eprintln!(
-                    "slipwalk-can: WARNING: mlockall failed ({e}); page faults may stall the loop"
-                );
-            }
+            warn_realtime(priority);
             let period = f64::from(config.bus.period_us) * 1e-6;
             let cycles = duration.map_or(u64::MAX, |d| (d / period).round() as u64);
             let mut master = Master::new(config, bus, MonotonicClock, log);
@@ -117,6 +131,25 @@ fn run(cli: Cli) -> Result<(), String> {
             println!(
                 "replayed {} cycles: {} differ, max |Δ| = {} ‰ of rated torque",
                 r.cycles, r.differing, r.max_permille_diff
+            );
+            Ok(())
+        }
+        Command::Jitter {
+            cycles,
+            period_us,
+            priority,
+        } => {
+            let realtime = warn_realtime(priority);
+            let h = timing::measure_jitter(&mut MonotonicClock, period_us * 1000, cycles);
+            println!(
+                "{cycles} cycles of {period_us} µs (SCHED_FIFO {}, mlockall {}): lateness \
+                 mean {:.1} µs, p50 {} µs, p99 {} µs, max {:.1} µs",
+                if realtime.fifo.is_ok() { "on" } else { "off" },
+                if realtime.mlock.is_ok() { "on" } else { "off" },
+                h.mean_us(),
+                h.percentile_us(0.5),
+                h.percentile_us(0.99),
+                h.max_us()
             );
             Ok(())
         }

@@ -15,7 +15,7 @@ use crate::cycle_log::CycleLog;
 use crate::master::Master;
 use crate::nmt::NmtCommand;
 use crate::stop::StopReason;
-use crate::timing::CycleStats;
+use crate::timing::{CycleStats, Schedule};
 use slipwalk::{Controller, Sensors, Status};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -47,6 +47,10 @@ pub struct Runtime<B: Bus, C: Clock> {
     controller: Controller,
     csv: Option<CycleLog>,
     pub last: CycleRecord,
+    schedule: Schedule,
+    /// Cycles completed since [`Runtime::start_cycles`].
+    cycle: u64,
+    stats: CycleStats,
 }
 
 impl<B: Bus, C: Clock> Runtime<B, C> {
@@ -56,6 +60,9 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             controller,
             csv,
             last: CycleRecord::default(),
+            schedule: Schedule { t0: 0, period: 0 },
+            cycle: 0,
+            stats: CycleStats::default(),
         }
     }
 
@@ -90,88 +97,93 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         (!m.switches_fresh).then_some(StopReason::StaleSwitches { cycle })
     }
 
-    /// Run up to `max_cycles` cycles (or until `stop` is set or a fault), then the safe state.
-    pub fn run(&mut self, max_cycles: u64, stop: &AtomicBool) -> RunReport {
-        let b = self.master.config.bus.clone();
-        let period = u64::from(b.period_us) * 1000;
+    /// The first deadline one period from now; statistics cleared.
+    pub fn start_cycles(&mut self) {
+        let period = u64::from(self.master.config.bus.period_us) * 1000;
+        self.schedule = Schedule::start(&mut self.master.clock, period);
+        self.cycle = 0;
+        self.stats = CycleStats::default();
+    }
+
+    /// One cycle (module docs); `Err` is why the loop must enter the safe state. Allocates
+    /// nothing.
+    pub fn cycle(&mut self, stop: &AtomicBool) -> Result<(), StopReason> {
+        let b = &self.master.config.bus;
         let read_after = u64::from(b.read_after_sync_us) * 1000;
         let max_late = u64::from(b.max_late_us) * 1000;
-        let mut stats = CycleStats::default();
-        let t0 = self.master.clock.now_ns() + period;
+        let (cycle, period) = (self.cycle, self.schedule.period);
+        let deadline = self.schedule.deadline(cycle);
+        let (woke, late) = self.schedule.wait(&mut self.master.clock, cycle);
+        self.stats.lateness.record(late);
+        if late > max_late {
+            return Err(StopReason::MissedDeadline {
+                cycle,
+                late_us: late as f64 / 1000.0,
+            });
+        }
+        self.master.sync();
+        self.master.clock.sleep_until(woke + read_after);
+        self.master.drain();
+        let now = self.master.clock.now_ns();
+        self.master.check_heartbeats(now);
+        if let Some(r) = self.master.fault.or_else(|| self.freshness(cycle)) {
+            return Err(r);
+        }
+        if stop.load(Ordering::Relaxed) {
+            return Err(StopReason::Interrupted);
+        }
+        let time = (deadline - self.schedule.t0) as f64 * 1e-9;
+        let sensors = self.sensors(time);
+        let out = self.controller.step(&sensors);
+        if out.status == Status::Fault {
+            return Err(StopReason::ControllerFault {
+                time,
+                status: out.status,
+            });
+        }
+        let drives = &self.master.drives;
+        let permille: [i16; 4] = std::array::from_fn(|i| drives[i].scaling.permille(out.torque[i]));
+        self.master
+            .send_commands(controlword::ENABLE_OPERATION, &permille);
+        let done = self.master.clock.now_ns();
+        let work = done.saturating_sub(woke);
+        self.stats.work.record(work);
+        self.last = CycleRecord {
+            cycle,
+            late_ns: late,
+            work_ns: work,
+            sensors,
+            torque: out.torque,
+            permille,
+            status: out.status,
+        };
+        if let Some(csv) = self.csv.as_mut() {
+            let _ = csv.row(&self.last);
+        }
+        self.cycle += 1;
+        if done > deadline + period {
+            return Err(StopReason::MissedDeadline {
+                cycle,
+                late_us: (done - deadline - period) as f64 / 1000.0,
+            });
+        }
+        Ok(())
+    }
+
+    /// Run up to `max_cycles` cycles (or until `stop` is set or a fault), then the safe state.
+    pub fn run(&mut self, max_cycles: u64, stop: &AtomicBool) -> RunReport {
+        self.start_cycles();
         let mut reason = StopReason::Finished;
-        let mut cycle = 0;
-        while cycle < max_cycles {
-            let deadline = t0 + cycle * period;
-            self.master.clock.sleep_until(deadline);
-            let woke = self.master.clock.now_ns();
-            let late = woke.saturating_sub(deadline);
-            stats.lateness.record(late);
-            if late > max_late {
-                reason = StopReason::MissedDeadline {
-                    cycle,
-                    late_us: late as f64 / 1000.0,
-                };
-                break;
-            }
-            self.master.sync();
-            self.master.clock.sleep_until(woke + read_after);
-            self.master.drain();
-            let now = self.master.clock.now_ns();
-            self.master.check_heartbeats(now);
-            let fault = self
-                .master
-                .fault
-                .or_else(|| self.freshness(cycle))
-                .or_else(|| {
-                    stop.load(Ordering::Relaxed)
-                        .then_some(StopReason::Interrupted)
-                });
-            if let Some(r) = fault {
+        while self.cycle < max_cycles {
+            if let Err(r) = self.cycle(stop) {
                 reason = r;
                 break;
             }
-            let time = (deadline - t0) as f64 * 1e-9;
-            let sensors = self.sensors(time);
-            let out = self.controller.step(&sensors);
-            if out.status == Status::Fault {
-                reason = StopReason::ControllerFault {
-                    time,
-                    status: out.status,
-                };
-                break;
-            }
-            let drives = &self.master.drives;
-            let permille: [i16; 4] =
-                std::array::from_fn(|i| drives[i].scaling.permille(out.torque[i]));
-            self.master
-                .send_commands(controlword::ENABLE_OPERATION, &permille);
-            let done = self.master.clock.now_ns();
-            let work = done.saturating_sub(woke);
-            stats.work.record(work);
-            self.last = CycleRecord {
-                cycle,
-                late_ns: late,
-                work_ns: work,
-                sensors,
-                torque: out.torque,
-                permille,
-                status: out.status,
-            };
-            if let Some(csv) = self.csv.as_mut() {
-                let _ = csv.row(&self.last);
-            }
-            if done > deadline + period {
-                reason = StopReason::MissedDeadline {
-                    cycle,
-                    late_us: (done - deadline - period) as f64 / 1000.0,
-                };
-                cycle += 1;
-                break;
-            }
-            cycle += 1;
         }
-        let fault_cycle = reason.is_fault().then_some(cycle);
-        self.safe_state(t0 + cycle * period, period);
+        let cycles = self.cycle;
+        let fault_cycle = reason.is_fault().then_some(cycles);
+        let (deadline, period) = (self.schedule.deadline(cycles), self.schedule.period);
+        self.safe_state(deadline, period);
         if reason.is_fault() {
             eprintln!("slipwalk-can: safe state: {reason}");
         }
@@ -180,8 +192,8 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         }
         RunReport {
             reason,
-            cycles: cycle,
-            stats,
+            cycles,
+            stats: self.stats.clone(),
             fault_cycle,
         }
     }

@@ -1,5 +1,8 @@
 //! Per-cycle timing statistics without allocation: 1 µs histograms of the wake-up lateness
-//! (jitter) and of the cycle's work, with percentiles.
+//! (jitter) and of the cycle's work, with percentiles; the loop's [`Schedule`] of absolute
+//! deadlines and [`measure_jitter`], the schedule alone (`slipwalk-can jitter`).
+
+use crate::clock::Clock;
 
 const BINS: usize = 4096;
 
@@ -85,6 +88,47 @@ pub struct CycleStats {
     pub work: Histogram,
 }
 
+/// Absolute deadlines `t0 + k·T`: cycle k sleeps to its deadline, never to "now + T", so
+/// lateness does not accumulate.
+#[derive(Debug, Clone, Copy)]
+pub struct Schedule {
+    pub t0: u64,
+    pub period: u64,
+}
+
+impl Schedule {
+    /// Deadlines from one period after now.
+    pub fn start(clock: &mut impl Clock, period_ns: u64) -> Self {
+        Self {
+            t0: clock.now_ns() + period_ns,
+            period: period_ns,
+        }
+    }
+
+    pub fn deadline(&self, cycle: u64) -> u64 {
+        self.t0 + cycle * self.period
+    }
+
+    /// Sleep to cycle `cycle`'s deadline; the wake-up time and its lateness (ns).
+    pub fn wait(&self, clock: &mut impl Clock, cycle: u64) -> (u64, u64) {
+        let deadline = self.deadline(cycle);
+        clock.sleep_until(deadline);
+        let woke = clock.now_ns();
+        (woke, woke.saturating_sub(deadline))
+    }
+}
+
+/// The loop's schedule alone, without a bus or a controller: the wake-up lateness of `cycles`
+/// absolute-deadline sleeps of `period_ns` on `clock`.
+pub fn measure_jitter(clock: &mut impl Clock, period_ns: u64, cycles: u64) -> Histogram {
+    let schedule = Schedule::start(clock, period_ns);
+    let mut lateness = Histogram::default();
+    for k in 0..cycles {
+        lateness.record(schedule.wait(clock, k).1);
+    }
+    lateness
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,5 +144,26 @@ mod tests {
         assert_eq!(h.percentile_us(0.99), 99);
         assert!((h.max_us() - 99.5).abs() < 1e-9);
         assert_eq!(Histogram::default().percentile_us(0.99), 0);
+    }
+
+    /// A clock that oversleeps each deadline by 3 µs.
+    struct Late(u64);
+    impl Clock for Late {
+        fn now_ns(&mut self) -> u64 {
+            self.0
+        }
+        fn sleep_until(&mut self, t: u64) {
+            self.0 = self.0.max(t) + 3_000;
+        }
+    }
+
+    #[test]
+    fn the_schedule_keeps_absolute_deadlines_so_lateness_does_not_accumulate() {
+        let h = measure_jitter(&mut Late(1_000), 2_000_000, 100);
+        assert_eq!(h.count(), 100);
+        assert_eq!((h.percentile_us(0.99), h.max_us()), (4, 3.0));
+        let mut clock = Late(0);
+        let s = Schedule::start(&mut clock, 2_000_000);
+        assert_eq!(s.wait(&mut clock, 10), (22_003_000, 3_000));
     }
 }

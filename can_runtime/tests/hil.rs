@@ -144,6 +144,22 @@ fn a_late_sync_is_a_missed_deadline_and_ends_in_the_safe_state() {
 }
 
 #[test]
+fn bus_off_ends_in_the_safe_state() {
+    let mut rt = runtime(
+        Faults {
+            bus_off: Some(15),
+            ..Faults::default()
+        },
+        None,
+    );
+    let report = rt.run(5000, &AtomicBool::new(false));
+    assert_eq!(report.reason, StopReason::BusOff, "{}", report.reason);
+    assert_eq!(report.cycles, 14, "the cycle of the 15th SYNC stops");
+    assert!(report.reason.to_string().contains("bus-off"));
+    assert_safe(&mut rt, true);
+}
+
+#[test]
 fn the_stop_flag_stops_into_the_safe_state() {
     let mut rt = runtime(Faults::default(), None);
     let report = rt.run(5000, &AtomicBool::new(true));

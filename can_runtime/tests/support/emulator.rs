@@ -21,7 +21,7 @@ use slipwalk_sim::actuator_map::ActuatorMap;
 use slipwalk_sim::name_binding;
 use slipwalk_sim::sensor_map::{self, SensorMap};
 use slipwalk_sim::walk;
-use socketcan::{CanFrame, EmbeddedFrame};
+use socketcan::{CanError, CanErrorFrame, CanFrame, EmbeddedFrame, ErrorCause};
 
 const PHYSICS_DT_NS: u64 = 500_000;
 /// Rated torque the drives report (0x6076), mN·m.
@@ -38,6 +38,8 @@ pub struct Faults {
     pub emcy: Option<(u64, u8)>,
     /// This node never leaves switched on.
     pub refuse_enable: Option<u8>,
+    /// At this SYNC count the CAN controller reports bus-off (a CAN_ERR_BUSOFF error frame).
+    pub bus_off: Option<u64>,
 }
 
 /// One emulated drive.
@@ -321,6 +323,10 @@ impl Emulator {
                 vendor: [0, 0, 0, 0, 0x42],
             };
             self.send(cob::EMCY + u16::from(node), &e.encode());
+        }
+        if self.faults.bus_off == Some(self.syncs) {
+            let frame = CanFrame::Error(CanErrorFrame::from(CanError::new(ErrorCause::BusOff)));
+            self.bus.send(&frame).unwrap();
         }
         for d in &mut self.drives {
             if (1..=240).contains(&d.rpdo_tt) {
