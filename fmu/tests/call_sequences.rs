@@ -1,25 +1,34 @@
 //! 1000 random sequences of legal and illegal calls checked against the FMI 2.0 state table,
-//! and 1000 instantiate/free cycles, with a counting allocator proving nothing leaks.
+//! and 1000 instantiate/free cycles, with a counting allocator proving nothing leaks (bytes
+//! live on the test's own thread: libtest's other threads allocate meanwhile).
 
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicIsize, Ordering};
+use std::cell::Cell;
+use std::sync::atomic::Ordering;
 
 use common::*;
 use slipwalk_fmu::export::*;
 use slipwalk_fmu::ffi_types::*;
 
 struct Counting;
-static LIVE_BYTES: AtomicIsize = AtomicIsize::new(0);
+
+thread_local! {
+    static LIVE_BYTES: Cell<isize> = const { Cell::new(0) };
+}
+
+fn live_bytes() -> isize {
+    LIVE_BYTES.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        LIVE_BYTES.fetch_add(l.size() as isize, Ordering::SeqCst);
+        LIVE_BYTES.with(|b| b.set(b.get() + l.size() as isize));
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        LIVE_BYTES.fetch_sub(l.size() as isize, Ordering::SeqCst);
+        LIVE_BYTES.with(|b| b.set(b.get() - l.size() as isize));
         unsafe { System.dealloc(p, l) }
     }
 }
@@ -208,7 +217,7 @@ fn random_sequences(n: usize, seed: u64) -> (usize, usize) {
 #[test]
 fn random_call_sequences_follow_the_state_table_and_leak_nothing() {
     random_sequences(5, 1); // warm up lazily allocated runtime state
-    let baseline = LIVE_BYTES.load(Ordering::SeqCst);
+    let baseline = live_bytes();
     let (legal, illegal) = random_sequences(1000, 0x5eed);
     assert!(
         legal > 5000 && illegal > 5000,
@@ -229,9 +238,5 @@ fn random_call_sequences_follow_the_state_table_and_leak_nothing() {
         unsafe { fmi2FreeInstance(c) };
     }
     assert_eq!(slipwalk_fmu::live_instances(), 0);
-    assert_eq!(
-        LIVE_BYTES.load(Ordering::SeqCst),
-        baseline,
-        "bytes still allocated"
-    );
+    assert_eq!(live_bytes(), baseline, "bytes still allocated");
 }
