@@ -61,7 +61,7 @@ fn flat_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: falls stepping down the stairs, fault at 4.1 s, x = 1.3 m"]
+#[ignore = "measured: falls on the second step down, fault at 4.1 s, x = 1.15 m"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -83,7 +83,7 @@ fn touchdowns(speed: f64) -> Vec<f64> {
 }
 
 #[test]
-#[ignore = "measured: a +5 N·s push at 5.1 s (0.3 m/s) ends in a fall at 5.4 s"]
+#[ignore = "measured: a ±5 N·s push at 5.1 s (0.3 m/s) ends in a fall within 0.6 s"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         let td = touchdowns(speed);
@@ -126,7 +126,7 @@ fn pushes_in_single_support() {
 }
 
 #[test]
-#[ignore = "measured: falls stepping down the stairs, as without noise"]
+#[ignore = "measured: falls on the stairs down at 4.4 s, as without noise"]
 fn course_with_noise() {
     for seed in [1, 2, 3] {
         assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));
@@ -134,7 +134,7 @@ fn course_with_noise() {
 }
 
 #[test]
-#[ignore = "measured: falls on the stairs at 4.4 s, x = 1.5 m"]
+#[ignore = "measured: crosses stairs and slopes, falls at 12.0 s, x = 4.0 m"]
 fn large_robot_course() {
     let run = walk("large/course", 0.3, |_| {});
     assert_eq!(run.summary.robot, slipwalk_sim::robot_preset::Robot::Large);

@@ -144,7 +144,7 @@ def test_illegal_calls_return_an_error(fmu_path):
 # flat (1.93 m) and 2.222 s on the course (0.44 m), exactly as `slipwalk walk` in process does.
 NOT_YET_WALKING = pytest.mark.xfail(
     reason="issue 5: the walking controller falls on the course stepping down the stairs "
-    "(in process too: `slipwalk walk --scene course` faults at 3.9 s, x = 1.2 m)",
+    "(in process too: `slipwalk walk --inprocess --scene course` faults at 4.1 s, x = 1.15 m)",
     strict=True,
 )
 

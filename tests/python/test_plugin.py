@@ -37,7 +37,7 @@ def test_flat_20_s_no_fall():
 
 @pytest.mark.xfail(
     reason="issue 5: the walking controller falls on the course stepping down the stairs "
-    "(`slipwalk walk --scene course` faults at 3.9 s, x = 1.2 m)",
+    "(`slipwalk walk --inprocess --scene course` faults at 4.1 s, x = 1.15 m)",
     strict=True,
 )
 def test_course_20_s_no_fall():
