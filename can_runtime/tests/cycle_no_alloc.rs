@@ -6,8 +6,6 @@
 #[allow(dead_code)] // this test uses only part of the shared support
 mod support;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::sync::atomic::AtomicBool;
 
 use slipwalk::Controller;
@@ -15,35 +13,13 @@ use slipwalk_can::Runtime;
 use slipwalk_can::clock::Clock;
 use support::emulator::{EmulatorClock, Faults};
 
-struct Counting;
+#[path = "../../controller/tests/support/counting_alloc.rs"]
+mod counting_alloc;
 
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use counting_alloc::allocations;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 /// The emulator's clock with counting paused while the emulated robot runs.
 struct Uncounted(EmulatorClock);
@@ -53,9 +29,9 @@ impl Clock for Uncounted {
         self.0.now_ns()
     }
     fn sleep_until(&mut self, t_ns: u64) {
-        let was = COUNTING.with(|c| c.replace(false));
+        let was = counting_alloc::pause(true);
         self.0.sleep_until(t_ns);
-        COUNTING.with(|c| c.set(was));
+        counting_alloc::pause(was);
     }
 }
 
@@ -67,13 +43,14 @@ fn a_cycle_allocates_nothing() {
     let mut rt = Runtime::new(master, controller, None);
     let stop = AtomicBool::new(false);
     rt.start_cycles();
+    let mut inside = 0;
     for _ in 0..1000 {
-        COUNTING.with(|c| c.set(true));
+        let before = allocations();
         let result = rt.cycle(&stop);
-        COUNTING.with(|c| c.set(false));
+        inside += allocations() - before;
         assert_eq!(result, Ok(()));
     }
-    assert_eq!(ALLOCATIONS.with(Cell::get), 0, "allocations in 1000 cycles");
+    assert_eq!(inside, 0, "allocations in 1000 cycles");
     assert!(
         rt.last.torque.iter().any(|t| *t != 0.0),
         "the controller ran"

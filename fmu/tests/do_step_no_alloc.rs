@@ -5,42 +5,17 @@
 
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
 use common::*;
 use slipwalk_fmu::export::*;
 use slipwalk_fmu::ffi_types::*;
 
-struct Counting;
+#[path = "../../controller/tests/support/counting_alloc.rs"]
+mod counting_alloc;
 
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use counting_alloc::allocations;
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;
 
 /// Allocations inside `steps` doSteps of 2 ms (inputs swaying) of an instance whose
 /// experiment has `stop` (or none).
@@ -55,19 +30,18 @@ fn do_step_allocations(stop: Option<f64>, steps: usize) -> usize {
     );
     assert_eq!(fmi2EnterInitializationMode(c), Fmi2Status::Ok);
     assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
-    ALLOCATIONS.with(|a| a.set(0));
+    let mut n = 0;
     for k in 0..steps {
         set_inputs(
             c,
             &standing_inputs(0.01 * (k as f64 * 0.02).sin()),
             [true, true],
         );
-        COUNTING.with(|f| f.set(true));
+        let before = allocations();
         let status = fmi2DoStep(c, k as f64 * 0.002, 0.002, 1);
-        COUNTING.with(|f| f.set(false));
+        n += allocations() - before;
         assert_eq!(status, Fmi2Status::Ok);
     }
-    let n = ALLOCATIONS.with(Cell::get);
     unsafe { fmi2FreeInstance(c) };
     n
 }

@@ -1,6 +1,6 @@
 //! A global allocator that counts allocations per thread (libtest's other threads may
-//! allocate meanwhile), shared by the allocation tests of controller/ and sim/ through
-//! `#[path]`. A test binary installs it with
+//! allocate meanwhile), shared by the allocation tests of controller/, sim/, fmu/ and
+//! can_runtime/ through `#[path]`. A test binary installs it with
 //! `#[global_allocator] static GLOBAL: counting_alloc::Counting = counting_alloc::Counting;`.
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -10,10 +10,20 @@ pub struct Counting;
 
 thread_local! {
     static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+    static PAUSED: Cell<bool> = const { Cell::new(false) };
 }
 
 fn count() {
-    ALLOCATIONS.with(|a| a.set(a.get() + 1));
+    if !PAUSED.with(Cell::get) {
+        ALLOCATIONS.with(|a| a.set(a.get() + 1));
+    }
+}
+
+/// Pauses (`true`) or resumes counting on this thread, e.g. while a simulated plant runs
+/// inside the code under test; returns the previous setting.
+#[allow(dead_code)] // not every test binary pauses
+pub fn pause(paused: bool) -> bool {
+    PAUSED.with(|p| p.replace(paused))
 }
 
 /// Allocations (and reallocations) made so far on this thread.
