@@ -140,8 +140,7 @@ def test_illegal_calls_return_an_error(fmu_path):
     s.freeInstance()
 
 
-# Measured on main at a30d48a: the controller itself stops walking (status fault) at 7.664 s on
-# flat (1.93 m) and 2.222 s on the course (0.44 m), exactly as `slipwalk walk` in process does.
+# The co-simulation falls where `slipwalk walk` in process does: the controller's own limit.
 NOT_YET_WALKING = pytest.mark.xfail(
     reason="issue 5: the walking controller falls on the course stepping down the stairs "
     "(in process too: `slipwalk walk --inprocess --scene course` faults at 4.1 s, x = 1.15 m)",
