@@ -192,3 +192,35 @@ impl Default for Config {
         Self::paper()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_presets_are_valid() {
+        Config::paper().validate().unwrap();
+        Config::large().validate().unwrap();
+        let large = Config::large();
+        assert!((large.slip.mass - 65.0).abs() < 0.01);
+        assert!(large.slip.com_height < large.slip.l_slack);
+    }
+
+    #[test]
+    fn bad_values_name_their_field() {
+        type Spoil = fn(&mut Config);
+        let cases: [(Spoil, &str); 4] = [
+            (|c| c.speed = f64::NAN, "speed"),
+            (|c| c.speed = 5.0, "speed"),
+            (|c| c.slip.com_height = 0.6, "slip.com_height"),
+            (|c| c.fault_damping = -1.0, "fault_damping"),
+        ];
+        for (spoil, field) in cases {
+            let mut c = Config::paper();
+            spoil(&mut c);
+            let e = c.validate().unwrap_err();
+            assert_eq!(e.field, field);
+            assert!(e.to_string().contains(field), "{e}");
+        }
+    }
+}

@@ -101,11 +101,6 @@ impl Estimator {
         self.stance
     }
 
-    /// World position of the anchored stance foot.
-    pub fn stance_foot(&self) -> Vector2<f64> {
-        self.anchor
-    }
-
     /// Re-anchors on `foot` at its current estimated world position (support switch).
     pub fn set_stance(&mut self, foot: Foot) {
         if foot != self.stance && self.started {
@@ -113,16 +108,6 @@ impl Estimator {
             self.anchor = hip + self.relative.foot(foot).position;
         }
         self.stance = foot;
-    }
-
-    /// The last estimate.
-    pub fn estimate(&self) -> &Estimate {
-        &self.estimate
-    }
-
-    /// Feet relative to the hip (world orientation), from the last update.
-    pub fn relative_terms(&self) -> &ModelTerms {
-        &self.relative
     }
 
     /// One tick: filters the rates, evaluates the legs' kinematics and fuses the
@@ -178,5 +163,83 @@ impl Estimator {
         qd[dof::Z] = self.velocity.y;
         self.estimate = Estimate { q, qd };
         Ok(&self.estimate)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::RobotParams;
+
+    /// models/biped.xml's `walk_start` keyframe at rest: hip 0.47 m above the foot centres'
+    /// level (feet spheres of 1 cm on the floor).
+    fn standing(time: f64) -> Sensors {
+        Sensors {
+            time,
+            joint_pos: [-0.512045, 0.764686, -0.25264, 0.764686],
+            joint_vel: [0.0; 4],
+            imu_pitch: 0.0,
+            imu_pitch_rate: 0.0,
+            imu_accel: [0.0, 9.81],
+            contact: [true, true],
+        }
+    }
+
+    fn estimator() -> Estimator {
+        let model = RobotModel::new(&RobotParams::table2()).unwrap();
+        Estimator::new(EstimatorParams::default(), model, Foot::Right)
+    }
+
+    #[test]
+    fn standing_still_is_at_rest_above_the_stance_foot() {
+        let mut e = estimator();
+        for k in 0..100 {
+            e.update(&standing(0.002 * f64::from(k))).unwrap();
+        }
+        let est = e.estimate;
+        assert!(
+            (est.q[dof::Z] - (0.47 - 0.01)).abs() < 1e-5,
+            "{}",
+            est.q[dof::Z]
+        );
+        assert!(est.q[dof::X].abs() < 1e-12);
+        assert!(est.qd.norm() < 1e-9, "{}", est.qd);
+    }
+
+    #[test]
+    fn switching_the_stance_foot_keeps_the_hip_in_place() {
+        let mut e = estimator();
+        e.update(&standing(0.0)).unwrap();
+        let before = e.estimate.q;
+        e.set_stance(Foot::Left);
+        e.update(&standing(0.002)).unwrap();
+        assert!((e.estimate.q - before).norm() < 1e-12);
+        assert_eq!(e.stance(), Foot::Left);
+    }
+
+    #[test]
+    fn a_level_accelerometer_carries_the_velocity_between_kinematic_updates() {
+        // Kinematics say "at rest"; the accelerometer says 1 m/s² forward: the complementary
+        // filter settles at a·τ (1 − e^(−t/τ)) ≈ 0.029 m/s after 0.1 s, not the free 0.1 m/s.
+        let mut e = estimator();
+        e.update(&standing(0.0)).unwrap();
+        let mut s = standing(0.0);
+        s.imu_accel = [1.0, 9.81];
+        for k in 1..=50 {
+            s.time = 0.002 * f64::from(k);
+            e.update(&s).unwrap();
+        }
+        let v = e.estimate.qd[dof::X];
+        let tau = EstimatorParams::default().fusion_time_constant;
+        let expected = tau * (1.0 - (-0.1 / tau).exp());
+        assert!((v - expected).abs() < 0.003, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn non_finite_sensors_are_an_error() {
+        let mut e = estimator();
+        let mut s = standing(0.0);
+        s.joint_pos[1] = f64::NAN;
+        assert!(e.update(&s).is_err());
     }
 }

@@ -433,3 +433,61 @@ fn double_support(p: Vector2<f64>, v: Vector2<f64>, a: Vector2<f64>) -> WbcComma
         posture: [0.0; 3],
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{RobotModel, Vector7};
+    use crate::params::RobotParams;
+
+    /// The model at models/biped.xml's `walk_start` pose, pitched by `pitch`.
+    fn terms(pitch: f64) -> ModelTerms {
+        let model = RobotModel::new(&RobotParams::table2()).unwrap();
+        let q = Vector7::from([0.0, 0.46, pitch, -0.512, 0.765, -0.253, 0.765]);
+        model.terms(&q, &Vector7::zeros()).unwrap()
+    }
+
+    fn gait(speed: f64) -> Gait {
+        let mut slip = SlipParams::walking_robot();
+        slip.mass = RobotParams::table2().total_mass();
+        Gait::new(GaitParams::default(), slip, speed)
+    }
+
+    #[test]
+    fn at_zero_speed_it_stands_on_both_feet_holding_the_com() {
+        let mut g = gait(0.0);
+        let t = terms(0.0);
+        for k in 0..1000 {
+            let cmd = g.update(0.002 * f64::from(k), [true, true], &t).unwrap();
+            assert_eq!(cmd.stance, [true, true]);
+            assert!(cmd.swing.is_none());
+            assert!((cmd.com.position - t.com.position).norm() < 1e-12);
+        }
+        assert_eq!(g.phase(), Phase::Standing);
+    }
+
+    #[test]
+    fn after_standing_the_push_accelerates_the_com_reference() {
+        let mut g = gait(0.3);
+        let t = terms(0.0);
+        let stand = GaitParams::default().stand_time;
+        let mut last = None;
+        for k in 0..=((stand + 0.05) / 0.002) as u32 {
+            last = g.update(0.002 * f64::from(k), [true, true], &t);
+        }
+        assert_eq!(g.phase(), Phase::Launch);
+        let cmd = last.unwrap();
+        assert!(cmd.com.velocity.x > 0.0 && cmd.com.position.x > t.com.position.x);
+    }
+
+    #[test]
+    fn a_fall_is_a_fault_and_stays_one() {
+        let mut g = gait(0.3);
+        assert!(g.update(0.0, [true, true], &terms(0.0)).is_some());
+        assert!(g.update(0.002, [true, true], &terms(1.0)).is_none());
+        assert_eq!(g.phase(), Phase::Fault);
+        assert!(g.update(0.004, [true, true], &terms(0.0)).is_none());
+        g.reset();
+        assert_eq!(g.phase(), Phase::Standing);
+    }
+}

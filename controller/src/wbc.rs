@@ -202,11 +202,6 @@ impl Wbc {
         &self.params
     }
 
-    /// The output of the last solve.
-    pub fn output(&self) -> &WbcOutput {
-        &self.output
-    }
-
     /// The level reports of the last solve (residual, slack, active set, time per level).
     pub fn levels(&self) -> &[LevelReport] {
         &self.solver.solution().levels
