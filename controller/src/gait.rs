@@ -5,19 +5,22 @@
 //! Each tick turns the estimated state into a [`WbcCommand`]:
 //! - **Standing**: both feet in stance, the CoM held where it is.
 //! - **Launch**: still in double support, the CoM accelerates forward at
-//!   [`GaitParams::launch_accel`] until [`GaitParams::launch_speed`]; this is the first
+//!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front (right) foot
+//!   is where Eq. 5 would have placed it (K_vx·v ahead of the CoM), that is the first
 //!   "touchdown": the right foot becomes the stance foot and the left leg starts its swing.
 //! - **Step**: single support on the stance foot; the CoM follows the SLIP reference of the
 //!   current spring `u` ([`ComReference`]); the swing foot follows [`SwingFoot`] to Eq. 5's
 //!   ζ_x, computed every tick from the *estimated* velocity (§4.1), landing at the step
 //!   duration the return map predicts for `u`. The step ends when the swing foot's contact
-//!   switch closes after
-//!   [`GaitParams::min_swing_fraction`] of T_sw for [`GaitParams::contact_debounce`] ticks: early
-//!   (stepping up) at once, late (stepping down) after the foot has kept descending at
-//!   [`GaitParams::late_descent_speed`] while the CoM goes on under the current spring (§2.4).
-//! - At each touchdown: `X^n = [v_x, v_y, h]` from the estimate relative to the new stance foot,
-//!   `X_d^{n+1}` from the desired speed (ramped by [`GaitParams::speed_ramp`] per step) and
-//!   height, and Eq. 7 warm-started from the last `u`.
+//!   switch closes after [`GaitParams::min_swing_fraction`] of T_sw for
+//!   [`GaitParams::contact_debounce`] ticks: early (stepping up) at once, late (stepping down)
+//!   after the foot has kept descending at [`GaitParams::late_descent_speed`]; meanwhile the
+//!   CoM height comes down with it (§2.4's "current spring" would fade toward l_slack and unload
+//!   the stance foot).
+//! - At each touchdown: `X^n = [v_x, v_y, h]` from the estimate relative to the new stance foot;
+//!   the commanded speed ramps by [`GaitParams::speed_ramp`] per step and places the foot
+//!   (Eq. 5); Eq. 7 aims at `X_d^{n+1}` with a speed at most [`GaitParams::max_speed_change`]
+//!   from the measured one and the desired height, warm-started from the last `u`.
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};

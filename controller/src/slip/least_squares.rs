@@ -3,7 +3,7 @@
 //! Minimizes `½‖r(x)‖²` subject to `lower ≤ x ≤ upper`. Each iteration freezes the variables
 //! at a bound whose gradient points outward (the active set) and solves the Marquardt-scaled
 //! normal equations `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀr` for the free ones by Cholesky, again on
-//! the face of the box the step reaches ([`damped_step`]), so the step stays in the box and is
+//! the face of the box the step reaches (`damped_step`), so the step stays in the box and is
 //! optimal for the damped model there. A trial is accepted when the cost decreases, so the
 //! accepted point is always the best one evaluated; a trial point where the residual cannot be
 //! evaluated is a failed step. λ (dimensionless) drops 5× after a good first try and, after a

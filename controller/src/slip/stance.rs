@@ -3,7 +3,8 @@
 //! The world frame is fixed to the stance foot (§2.1). The stance state is
 //! `s = [x, y, v_x, v_y]`: the CoM position relative to the stance foot and its velocity.
 //! `u = [ks1, ks2, b1, b2]`: `(ks1, b1)` act before midstance, `(ks2, b2)` from midstance on
-//! ([`SlipParams::midstance`]). The slack length is constant, so `l̇_slack = 0` in Eq. 2.
+//! (midstance: half the estimated support time, see `return_map::begin_step`). The slack length
+//! is constant, so `l̇_slack = 0` in Eq. 2.
 
 use nalgebra::{Matrix2, Vector2, Vector4};
 
