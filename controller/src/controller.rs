@@ -1,12 +1,12 @@
 //! [`Controller`]: what the robot measures in, four joint torques out, once per 2 ms tick
-//! (DESIGN.md). A tick estimates the base state, evaluates the rigid-body model there, lets the
+//! (DESIGN.md). A tick estimates the base state (with one rigid-body model evaluation), lets the
 //! gait turn it into task references and solves the whole-body QP. It does not allocate.
 
 use crate::config::{Config, ConfigError};
 use crate::estimator::Estimator;
 use crate::gait::{Gait, TouchdownReport};
 use crate::io::{Sensors, Status};
-use crate::model::{Foot, ModelTerms, RobotModel, dof};
+use crate::model::{Foot, RobotModel, dof};
 use crate::wbc::{Wbc, WbcParams};
 use std::time::Instant;
 
@@ -51,11 +51,9 @@ pub struct Actuation {
 #[derive(Debug, Clone)]
 pub struct Controller {
     config: Config,
-    model: RobotModel,
     estimator: Estimator,
     gait: Gait,
     wbc: Wbc,
-    terms: ModelTerms,
 }
 
 fn finite(s: &Sensors) -> bool {
@@ -84,11 +82,9 @@ impl Controller {
             message: e.to_string(),
         })?;
         Ok(Self {
-            estimator: Estimator::new(config.estimator, model.clone(), Foot::Right),
+            estimator: Estimator::new(config.estimator, model, Foot::Right),
             gait: Gait::new(config.gait, config.slip, config.speed),
-            model,
             wbc,
-            terms: ModelTerms::default(),
             config,
         })
     }
@@ -122,12 +118,10 @@ impl Controller {
             out.status = Status::Fault;
             return out;
         };
-        let (q, qd) = (estimate.q, estimate.qd);
-        if self.model.compute(&q, &qd, &mut self.terms).is_err() {
-            out.status = Status::Fault;
-            return out;
-        }
-        let command = self.gait.update(sensors.time, sensors.contact, &self.terms);
+        let qd = estimate.qd;
+        let command = self
+            .gait
+            .update(sensors.time, sensors.contact, self.estimator.terms());
         if let Some((foot, _)) = self.gait.stance_foot()
             && foot != self.estimator.stance()
         {
@@ -138,7 +132,7 @@ impl Controller {
         out.status = match command {
             Some(cmd) => {
                 let solve_start = Instant::now();
-                let solved = self.wbc.solve(&self.terms, &cmd);
+                let solved = self.wbc.solve(self.estimator.terms(), &cmd);
                 hqp_us = solve_start.elapsed().as_secs_f64() * 1e6;
                 match solved {
                     Ok(result) => {
@@ -167,7 +161,7 @@ impl Controller {
             None => self.damp(&qd, &mut out.torque),
         };
         let d = &mut out.diagnostics;
-        let com = &self.terms.com;
+        let com = &self.estimator.terms().com;
         d.step = self.gait.steps();
         d.phase = self.gait.phase_time();
         d.spring = (*self.gait.spring()).into();

@@ -59,7 +59,8 @@ pub struct Estimator {
     /// The raw gyro of the last tick, for ω̇.
     last_gyro: f64,
     started: bool,
-    relative: ModelTerms,
+    /// The model at the estimated state (world frame), filled by [`Estimator::update`].
+    terms: ModelTerms,
     estimate: Estimate,
 }
 
@@ -81,7 +82,7 @@ impl Estimator {
             rates: [0.0; 5],
             last_gyro: 0.0,
             started: false,
-            relative: ModelTerms::default(),
+            terms: ModelTerms::default(),
             estimate: Estimate {
                 q: Vector7::zeros(),
                 qd: Vector7::zeros(),
@@ -104,14 +105,19 @@ impl Estimator {
     /// Re-anchors on `foot` at its current estimated world position (support switch).
     pub fn set_stance(&mut self, foot: Foot) {
         if foot != self.stance && self.started {
-            let hip = Vector2::new(self.estimate.q[dof::X], self.estimate.q[dof::Z]);
-            self.anchor = hip + self.relative.foot(foot).position;
+            self.anchor = self.terms.foot(foot).position;
         }
         self.stance = foot;
     }
 
-    /// One tick: filters the rates, evaluates the legs' kinematics and fuses the
-    /// accelerometer. Fails only on non-finite sensor values.
+    /// The rigid-body model at the last estimate (D, h, Jacobians, points in the world frame).
+    pub fn terms(&self) -> &ModelTerms {
+        &self.terms
+    }
+
+    /// One tick: filters the rates, evaluates the model once at the hip-relative state, fuses
+    /// the accelerometer, and moves the model's terms to the estimated base state
+    /// ([`ModelTerms::translate`]). Fails only on non-finite sensor values.
     pub fn update(&mut self, s: &Sensors) -> Result<&Estimate, ModelError> {
         let raw = [
             s.imu_pitch_rate,
@@ -133,8 +139,8 @@ impl Estimator {
             qd[j] = self.rates[k + 1];
         }
         // Hip at the origin and at rest: foot positions and velocities relative to the hip.
-        self.model.compute(&q, &qd, &mut self.relative)?;
-        let foot = self.relative.foot(self.stance);
+        self.model.compute(&q, &qd, &mut self.terms)?;
+        let foot = self.terms.foot(self.stance);
         if !self.started {
             // Start with the hip above the world origin and the stance foot on z = 0.
             self.anchor = Vector2::new(foot.position.x, 0.0);
@@ -161,6 +167,7 @@ impl Estimator {
         q[dof::Z] = hip.y;
         qd[dof::X] = self.velocity.x;
         qd[dof::Z] = self.velocity.y;
+        self.terms.translate(hip, self.velocity);
         self.estimate = Estimate { q, qd };
         Ok(&self.estimate)
     }

@@ -93,6 +93,18 @@ impl ModelTerms {
     pub fn foot(&self, foot: Foot) -> &PointTerms {
         &self.feet[foot.index()]
     }
+
+    /// The terms after moving the floating base by `offset` (x, z) and adding `velocity` to its
+    /// (ẋ, ż): D, h, B, the Jacobians and J̇q̇ do not depend on the base's position or linear
+    /// velocity (translation and Galilean invariance), so only the points' positions and
+    /// velocities change. One model evaluation at the hip-relative state thus serves both the
+    /// estimator and the whole-body controller.
+    pub fn translate(&mut self, offset: Vector2<f64>, velocity: Vector2<f64>) {
+        for point in self.feet.iter_mut().chain(std::iter::once(&mut self.com)) {
+            point.position += offset;
+            point.velocity += velocity;
+        }
+    }
 }
 
 /// Why a model could not be built or evaluated.
@@ -226,6 +238,34 @@ mod tests {
         let t = m.terms(&q, &Vector7::zeros()).unwrap();
         let f = t.foot(Foot::Right).position;
         assert!(f.x.abs() < 1e-15 && (f.y - (0.6 - p.leg_length() * th.cos())).abs() < 1e-15);
+    }
+
+    #[test]
+    fn translating_the_base_equals_evaluating_there() {
+        let m = RobotModel::new(&RobotParams::table2()).unwrap();
+        let q = Vector7::from([0.0, 0.0, 0.1, -0.4, 0.7, -0.2, 0.9]);
+        let qd = Vector7::from([0.0, 0.0, 0.5, 1.5, -2.0, 0.7, 3.0]);
+        let (offset, velocity) = (Vector2::new(1.3, 0.46), Vector2::new(0.3, -0.1));
+        let mut moved = m.terms(&q, &qd).unwrap();
+        moved.translate(offset, velocity);
+        let mut q2 = q;
+        let mut qd2 = qd;
+        (q2[0], q2[1], qd2[0], qd2[1]) = (offset.x, offset.y, velocity.x, velocity.y);
+        let there = m.terms(&q2, &qd2).unwrap();
+        assert!((moved.mass_matrix - there.mass_matrix).amax() < 1e-12);
+        assert!((moved.bias - there.bias).amax() < 1e-12);
+        for (a, b) in moved
+            .feet
+            .iter()
+            .chain([&moved.com])
+            .zip(there.feet.iter().chain([&there.com]))
+        {
+            assert!((a.position - b.position).amax() < 1e-12);
+            assert!((a.velocity - b.velocity).amax() < 1e-12);
+            assert!((a.jacobian - b.jacobian).amax() < 1e-12);
+            assert!((a.jdot_qdot - b.jdot_qdot).amax() < 1e-12);
+        }
+        assert_eq!(moved.posture, there.posture);
     }
 
     #[test]
