@@ -70,12 +70,15 @@ impl Config {
         // but l_slack − h = 5 cm), so the first return map has no touchdown and Eq. 7 cannot
         // start. We start from the static equilibrium k = m g / (l_slack − h) instead.
         let k = slip.mass * slip.gravity / (slip.l_slack - slip.com_height);
-        slip.initial_u = nalgebra::Vector4::new(k, k, 20.0, 20.0);
+        slip.initial_u = nalgebra::Vector4::new(k, k, 60.0, 60.0);
         // The whole body tracks the SLIP's CoM height, so springs far from that equilibrium
         // (Eq. 7 otherwise reaches for 100 and 2 500 N/m in one step) bounce the robot: we
-        // bound ks to [k/2, 2k] and b to [0, 100] N·s/m.
-        slip.bounds.lower = nalgebra::Vector4::new(0.5 * k, 0.5 * k, 0.0, 0.0);
-        slip.bounds.upper = nalgebra::Vector4::new(2.0 * k, 2.0 * k, 100.0, 100.0);
+        // bound ks to [k/2, 2k]. b is bounded to [50, 200] N·s/m (damping ratio 0.37–1.5; the
+        // paper's means are 130 and 178): with b down to 0, an early or late touchdown leaves
+        // the reference bouncing at 2 Hz and the stairs of the course throw the robot (course
+        // runs with 8 noise seeds: with b ∈ [0, 100] all fall on the stairs).
+        slip.bounds.lower = nalgebra::Vector4::new(0.5 * k, 0.5 * k, 50.0, 50.0);
+        slip.bounds.upper = nalgebra::Vector4::new(2.0 * k, 2.0 * k, 200.0, 200.0);
         // Eq. 5 on the whole robot. Table 3's [0.12, 0.2, 0.1] (kept for the SLIP experiment)
         // walks flat ground in MuJoCo but rings: touchdown speeds 0.17…0.60 m/s for 25 steps
         // before settling (max error 0.30 m/s after the start-up steps). The CoM's horizontal

@@ -20,7 +20,9 @@
 //! - At each touchdown: `X^n = [v_x, v_y, h]` from the estimate relative to the new stance foot;
 //!   the commanded speed ramps by [`GaitParams::speed_ramp`] per step and places the foot
 //!   (Eq. 5); Eq. 7 aims at `X_d^{n+1}` with a speed at most [`GaitParams::max_speed_change`]
-//!   from the measured one and the desired height, warm-started from the last `u`.
+//!   from the measured one and the desired height, warm-started from the last `u`; the line
+//!   through the old and the new foothold gives the ground slope that tilts the whole-body
+//!   controller's friction cones (clamped to [`GaitParams::max_slope`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
@@ -63,6 +65,10 @@ pub struct GaitParams {
     /// Height of the swing foot's apex above the higher of its start and the stance foot, m:
     /// the clearance the swing leg's maximum contraction l_ret leaves below the CoM.
     pub swing_clearance: f64,
+    /// Largest ground slope the friction cones are tilted for, rad (§4.1's ramps: 21°). The
+    /// slope is estimated from the line through the last two footholds, so a stair (5 cm over
+    /// a 7 cm step) reads as steeper than it is.
+    pub max_slope: f64,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -80,8 +86,9 @@ impl Default for GaitParams {
             max_speed_change: 0.05,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
-            late_descent_speed: 0.3,
+            late_descent_speed: 0.5,
             swing_clearance: 0.07,
+            max_slope: 21f64.to_radians(),
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -127,6 +134,8 @@ struct Step {
     /// Where the CoM height reference of a late touchdown starts its descent (time, height).
     late_height: Option<(f64, f64)>,
     contact_ticks: u32,
+    /// Ground slope estimated from the last two footholds, rad.
+    slope: f64,
 }
 
 /// The gait state machine.
@@ -366,7 +375,16 @@ impl Gait {
             landing_x: None,
             late_height: None,
             contact_ticks: 0,
+            slope: self.slope(foot, old),
         });
+    }
+
+    /// The ground slope under a step from `old` to `foot` (world positions), clamped to
+    /// [`GaitParams::max_slope`]: the terrain is unknown (§4.1), the footholds are what the
+    /// robot has felt of it.
+    fn slope(&self, foot: Vector2<f64>, old: Vector2<f64>) -> f64 {
+        let max = self.params.max_slope;
+        (foot.y - old.y).atan2(foot.x - old.x).clamp(-max, max)
     }
 
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
@@ -414,6 +432,7 @@ impl Gait {
                 },
             )),
             posture: [0.0; 3],
+            slope: step.slope,
         }
     }
 }
@@ -434,6 +453,7 @@ fn double_support(p: Vector2<f64>, v: Vector2<f64>, a: Vector2<f64>) -> WbcComma
         },
         swing: None,
         posture: [0.0; 3],
+        slope: 0.0,
     }
 }
 

@@ -9,7 +9,11 @@
 //!
 //! The levels below it: contact (stance feet J q̈ = −J̇q̇; a swing foot carries F = 0), CoM
 //! height, torso posture, swing foot, CoM x, and optionally torque smoothing ‖τ − τ_prev‖²
-//! (§4.2). This departs from Table 1 (contact, CoM, swing foot / posture), which a point-footed
+//! (§4.2). The friction cones (Eq. 15) are those of level ground intersected with those of
+//! ground tilted by the gait's slope estimate, so a foot on a 21° ramp does not slide
+//! (μ = 0.7 holds only tan(35° − 21°) = 0.25 of F_z forward there).
+//!
+//! The task order departs from Table 1 (contact, CoM, swing foot / posture), which a point-footed
 //! robot cannot follow in single support: with no ankle torque the CoM's horizontal
 //! acceleration is fixed by gravity's moment about the stance foot up to the rate of
 //! centroidal angular momentum, which only the light torso (0.0165 kg·m² about the hip) and
@@ -53,6 +57,8 @@ pub struct WbcCommand {
     pub swing: Option<(Foot, PointReference)>,
     /// Torso pitch reference: angle, rate, acceleration.
     pub posture: [f64; 3],
+    /// Estimated ground slope along x, rad (positive rising ahead): tilts the friction cones.
+    pub slope: f64,
 }
 
 /// The controller's settings.
@@ -218,8 +224,9 @@ impl Wbc {
         self.output.torque = [0.0; 4];
     }
 
-    /// Rows that do not change from tick to tick: the torque limits, the friction cones and
-    /// the torque-smoothing selection.
+    /// Rows that do not change from tick to tick: the torque limits, the friction cones' F_x
+    /// and F_z ≥ 0 entries (their μ is the slope's, [`Wbc::write_friction`]) and the
+    /// torque-smoothing selection.
     fn write_constant_rows(&mut self) {
         let (c, d) = self.problem.inequalities_mut();
         c.fill(0.0);
@@ -229,13 +236,10 @@ impl Wbc {
             d[2 * k] = self.params.torque_limit;
             d[2 * k + 1] = self.params.torque_limit;
         }
-        let mu = self.params.friction;
         for foot in 0..2 {
             let (row, fx, fz) = (8 + 3 * foot, FORCE + 2 * foot, FORCE + 2 * foot + 1);
             c[(row, fx)] = 1.0;
-            c[(row, fz)] = -mu;
             c[(row + 1, fx)] = -1.0;
-            c[(row + 1, fz)] = -mu;
             c[(row + 2, fz)] = -1.0;
             d[row] = 0.0;
             d[row + 1] = 0.0;
@@ -258,6 +262,7 @@ impl Wbc {
         self.write_com(terms, cmd);
         self.write_swing(terms, cmd);
         self.write_posture(terms, cmd);
+        self.write_friction(cmd.slope);
         if let Some(id) = self.tasks.smoothing {
             let b = self.problem.task_mut(id).b_mut();
             for k in 0..4 {
@@ -378,6 +383,21 @@ impl Wbc {
                 a[(axis, i)] = f.jacobian[(axis, i)];
             }
             b[axis] = accel[axis] - f.jdot_qdot[axis];
+        }
+    }
+
+    /// Friction cones (Eq. 15) for ground tilted by `slope`, intersected with the level
+    /// ground's: the forward limit is tan(atan μ − max(slope, 0)), the backward one
+    /// tan(atan μ − max(−slope, 0)).
+    fn write_friction(&mut self, slope: f64) {
+        let cone = self.params.friction.atan();
+        let forward = (cone - slope.max(0.0)).max(0.0).tan();
+        let backward = (cone - (-slope).max(0.0)).max(0.0).tan();
+        let (c, _) = self.problem.inequalities_mut();
+        for foot in 0..2 {
+            let (row, fz) = (8 + 3 * foot, FORCE + 2 * foot + 1);
+            c[(row, fz)] = -forward;
+            c[(row + 1, fz)] = -backward;
         }
     }
 

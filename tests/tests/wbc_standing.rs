@@ -64,6 +64,7 @@ fn run(
             com: r,
             swing: None,
             posture: [0.0; 3],
+            slope: 0.0,
         };
         let out = wbc
             .solve(&terms, &command)
@@ -171,6 +172,7 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
         },
         swing: None,
         posture: [0.0; 3],
+        slope: 0.0,
     };
     let out = wbc.solve(&terms, &command).unwrap().clone();
     let max = out.torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
@@ -194,4 +196,63 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
     let met = terms.com.jacobian * qdd + terms.com.jdot_qdot;
     assert!((met - Vector2::new(0.0, 8.0)).norm() < 1e-6, "met {met:?}");
     assert!(free.torque.iter().any(|t| t.abs() > limit));
+}
+
+/// On a slope the friction cones tilt (Eq. 15 about the ground normal). With μ = 0.2 a forward
+/// CoM acceleration of 1.5 m/s² (F_x ≈ 0.15 F_z, within the support's ZMP limit) is met on level
+/// ground and down an 8° slope, whose forward cone is unchanged; up an 8° slope the forward
+/// limit is tan(atan 0.2 − 8°) = 0.058 and the forces stay within it.
+#[test]
+fn friction_cones_tilt_with_the_slope() {
+    let plant = Plant::flat();
+    let model = &plant.model;
+    let mut data = model.make_data();
+    let key = model
+        .name_to_id(MjtObjBase::mjOBJ_KEY, "walk_start")
+        .unwrap();
+    data.reset_keyframe(key).unwrap();
+    data.forward();
+    let robot = RobotModel::new(&RobotParams::table2()).unwrap();
+    let q = Vector7::from_column_slice(data.qpos());
+    let qd = Vector7::from_column_slice(data.qvel());
+    let terms = robot.terms(&q, &qd).unwrap();
+    let mut params = WbcParams::for_robot(&RobotParams::table2());
+    params.friction = 0.2;
+    let mut wbc = Wbc::new(params).unwrap();
+    let mut command = WbcCommand {
+        stance: [true, true],
+        com: PointReference {
+            position: terms.com.position,
+            velocity: Vector2::zeros(),
+            acceleration: Vector2::new(1.5, 0.0),
+        },
+        swing: None,
+        posture: [0.0; 3],
+        slope: 0.0,
+    };
+    let mut solve = |slope: f64| {
+        command.slope = slope;
+        let out = wbc.solve(&terms, &command).unwrap();
+        let qdd = Vector7::from_column_slice(&out.qdd);
+        let accel = (terms.com.jacobian * qdd + terms.com.jdot_qdot).x;
+        (accel, out.force)
+    };
+    let slope = 8f64.to_radians();
+    let limit = (0.2f64.atan() - slope).tan();
+    for s in [0.0, -slope] {
+        let (accel, _) = solve(s);
+        assert!(
+            (accel - 1.5).abs() < 1e-6,
+            "slope {s}: CoM x acceleration {accel}"
+        );
+    }
+    let (accel, f) = solve(slope);
+    for foot in 0..2 {
+        let (fx, fz) = (f[2 * foot], f[2 * foot + 1]);
+        assert!(
+            fx <= limit * fz + 1e-9,
+            "foot {foot}: F_x {fx} > {limit} F_z ({fz})"
+        );
+    }
+    assert!(accel < 1.0, "up-slope: CoM x acceleration {accel} m/s²");
 }
