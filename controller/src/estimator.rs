@@ -7,7 +7,9 @@
 //! integrated accelerometer by a complementary filter of time constant
 //! [`EstimatorParams::fusion_time_constant`]: the kinematics fix the low frequencies, the
 //! accelerometer smooths the step changes of ṙ at touchdown (contact chatter) and the noise of
-//! differentiated encoders. The accelerometer sits on the torso, `imu_position` above the hip:
+//! differentiated encoders. While the stance foot's contact switch is open (an unloaded foot
+//! that may slide, as on a ramp) the kinematics are not fused: the base coasts on the
+//! accelerometer and the anchor moves with the foot. The accelerometer sits on the torso, `imu_position` above the hip:
 //! its lever arm (ω̇ × r + ω × (ω × r)) is removed with ω̇ differenced from the gyro — a hip
 //! torque of a few N·m gives the light torso hundreds of rad/s², tens of m/s² at the IMU.
 
@@ -58,6 +60,7 @@ pub struct Estimator {
     rates: [f64; 5],
     /// The raw gyro of the last tick, for ω̇.
     last_gyro: f64,
+    last_hip: Vector2<f64>,
     started: bool,
     /// The model at the estimated state (world frame), filled by [`Estimator::update`].
     terms: ModelTerms,
@@ -81,6 +84,7 @@ impl Estimator {
             velocity: Vector2::zeros(),
             rates: [0.0; 5],
             last_gyro: 0.0,
+            last_hip: Vector2::zeros(),
             started: false,
             terms: ModelTerms::default(),
             estimate: Estimate {
@@ -162,7 +166,17 @@ impl Estimator {
         let accel = imu - w_dot * Vector2::new(r.y, -r.x) + w * w * r;
         let blend = dt / (self.params.fusion_time_constant + dt);
         self.velocity += accel * dt;
-        self.velocity += (kinematic_velocity - self.velocity) * blend;
+        // An unloaded stance foot (its switch open) may slide: its kinematics say nothing of
+        // the base then, which coasts on the accelerometer, and the anchor follows the foot.
+        let hip = if !s.contact[self.stance.index()] {
+            let hip = self.last_hip + self.velocity * dt;
+            self.anchor = hip + foot.position;
+            hip
+        } else {
+            self.velocity += (kinematic_velocity - self.velocity) * blend;
+            hip
+        };
+        self.last_hip = hip;
         q[dof::X] = hip.x;
         q[dof::Z] = hip.y;
         qd[dof::X] = self.velocity.x;
@@ -240,6 +254,30 @@ mod tests {
         let tau = EstimatorParams::default().fusion_time_constant;
         let expected = tau * (1.0 - (-0.1 / tau).exp());
         assert!((v - expected).abs() < 0.003, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn an_unloaded_stance_foot_leaves_the_base_to_the_accelerometer() {
+        // The same 1 m/s² forward, but the stance (right) switch is open: no kinematic pull
+        // toward rest, the velocity integrates freely to 0.1 m/s and the hip moves with it.
+        let mut e = estimator();
+        e.update(&standing(0.0)).unwrap();
+        let x0 = e.estimate.q[dof::X];
+        let mut s = standing(0.0);
+        s.imu_accel = [1.0, 9.81];
+        s.contact = [false, true];
+        for k in 1..=50 {
+            s.time = 0.002 * f64::from(k);
+            e.update(&s).unwrap();
+        }
+        let (x, v) = (e.estimate.q[dof::X] - x0, e.estimate.qd[dof::X]);
+        assert!((v - 0.1).abs() < 1e-9, "{v}");
+        assert!((x - 0.5 * 0.1 * 0.1).abs() < 3e-4, "{x}");
+        // Loaded again, the kinematics take over from where the foot now is: no jump.
+        s.contact = [true, true];
+        s.imu_accel = [0.0, 9.81];
+        e.update(&s).unwrap();
+        assert!((e.estimate.q[dof::X] - x0 - x).abs() < 1e-9);
     }
 
     #[test]

@@ -14,9 +14,9 @@
 //!   duration the return map predicts for `u`. The step ends when the swing foot's contact
 //!   switch closes after [`GaitParams::min_swing_fraction`] of T_sw for
 //!   [`GaitParams::contact_debounce`] ticks: early (stepping up) at once, late (stepping down)
-//!   after the foot has kept descending at [`GaitParams::late_descent_speed`]; meanwhile the
-//!   CoM height comes down with it (§2.4's "current spring" would fade toward l_slack and unload
-//!   the stance foot).
+//!   after the foot has kept descending at [`GaitParams::late_foot_speed`]; meanwhile the
+//!   CoM height comes down at [`GaitParams::late_com_speed`] (§2.4's "current spring" would
+//!   fade toward l_slack and unload the stance foot).
 //! - At each touchdown: `X^n = [v_x, v_y, h]` from the estimate relative to the new stance foot;
 //!   the commanded speed ramps by [`GaitParams::speed_ramp`] per step and places the foot
 //!   (Eq. 5); Eq. 7 aims at `X_d^{n+1}` with a speed at most [`GaitParams::max_speed_change`]
@@ -61,7 +61,10 @@ pub struct GaitParams {
     /// Ticks the contact switch must stay closed to count (debounce of touchdown chatter).
     pub contact_debounce: u32,
     /// Speed at which a late swing foot keeps descending after its landing time, m/s.
-    pub late_descent_speed: f64,
+    pub late_foot_speed: f64,
+    /// Speed at which the CoM height reference descends meanwhile, m/s: slower than the foot,
+    /// so the swing leg extends toward the lower ground while the body comes down.
+    pub late_com_speed: f64,
     /// Height of the swing foot's apex above the higher of its start and the stance foot, m:
     /// the clearance the swing leg's maximum contraction l_ret leaves below the CoM.
     pub swing_clearance: f64,
@@ -86,7 +89,8 @@ impl Default for GaitParams {
             max_speed_change: 0.05,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
-            late_descent_speed: 0.5,
+            late_foot_speed: 1.0,
+            late_com_speed: 0.7,
             swing_clearance: 0.07,
             max_slope: 21f64.to_radians(),
             max_pitch: 0.8,
@@ -370,7 +374,7 @@ impl Gait {
                 foot.y,
                 self.params.swing_clearance,
                 self.duration,
-                self.params.late_descent_speed,
+                self.params.late_foot_speed,
             ),
             landing_x: None,
             late_height: None,
@@ -399,12 +403,12 @@ impl Gait {
         // A late touchdown (§2.4): the SLIP goes on with the current spring, but its CoM runs
         // ahead of the robot's (whose CoM x is not tracked in single support, see `wbc`), its
         // leg lengthens toward l_slack and its vertical force fades, which would unload the
-        // stance foot. From the landing time on, the CoM instead comes down with the swing foot
-        // (at the late descent speed), so the stance leg stays loaded and the swing leg can
+        // stance foot. From the landing time on, the CoM instead comes down behind the swing
+        // foot (at the late CoM speed), so the stance leg stays loaded and the swing leg can
         // reach the lower ground.
         if s.time >= step.swing.duration() {
             let (t0, height) = *step.late_height.get_or_insert((s.time, com.position.y));
-            let speed = self.params.late_descent_speed;
+            let speed = self.params.late_com_speed;
             com.position.y = height - speed * (s.time - t0);
             com.velocity.y = -speed;
             com.acceleration.y = 0.0;
