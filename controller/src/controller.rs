@@ -122,11 +122,8 @@ impl Controller {
         let command = self
             .gait
             .update(sensors.time, sensors.contact, self.estimator.terms());
-        if let Some((foot, _)) = self.gait.stance_foot()
-            && foot != self.estimator.stance()
-        {
-            self.estimator.set_stance(foot);
-        }
+        self.estimator
+            .set_support(self.gait.stance_foot().map(|(foot, _)| foot));
         let limit = self.config.robot.torque_limit;
         let mut hqp_us = 0.0;
         out.status = match command {

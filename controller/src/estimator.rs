@@ -7,8 +7,8 @@
 //! integrated accelerometer by a complementary filter of time constant
 //! [`EstimatorParams::fusion_time_constant`]: the kinematics fix the low frequencies, the
 //! accelerometer smooths the step changes of ṙ at touchdown (contact chatter) and the noise of
-//! differentiated encoders. While the stance foot's contact switch is open (an unloaded foot
-//! that may slide, as on a ramp) the kinematics are not fused: the base coasts on the
+//! differentiated encoders. While the stance foot's contact switch is open in single support
+//! (an unloaded foot that may slide, as on a ramp) the kinematics are not fused: the base coasts on the
 //! accelerometer and the anchor moves with the foot. The accelerometer sits on the torso, `imu_position` above the hip:
 //! its lever arm (ω̇ × r + ω × (ω × r)) is removed with ω̇ differenced from the gyro — a hip
 //! torque of a few N·m gives the light torso hundreds of rad/s², tens of m/s² at the IMU.
@@ -61,6 +61,8 @@ pub struct Estimator {
     /// The raw gyro of the last tick, for ω̇.
     last_gyro: f64,
     last_hip: Vector2<f64>,
+    /// Single support (the gait's stance foot is the anchor); false in double support.
+    single_support: bool,
     started: bool,
     /// The model at the estimated state (world frame), filled by [`Estimator::update`].
     terms: ModelTerms,
@@ -85,6 +87,7 @@ impl Estimator {
             rates: [0.0; 5],
             last_gyro: 0.0,
             last_hip: Vector2::zeros(),
+            single_support: false,
             started: false,
             terms: ModelTerms::default(),
             estimate: Estimate {
@@ -97,6 +100,7 @@ impl Estimator {
     /// Forgets everything: the next update re-anchors on `stance` at the origin.
     pub fn reset(&mut self, stance: Foot) {
         self.stance = stance;
+        self.single_support = false;
         self.started = false;
         self.velocity = Vector2::zeros();
     }
@@ -106,12 +110,17 @@ impl Estimator {
         self.stance
     }
 
-    /// Re-anchors on `foot` at its current estimated world position (support switch).
-    pub fn set_stance(&mut self, foot: Foot) {
-        if foot != self.stance && self.started {
-            self.anchor = self.terms.foot(foot).position;
+    /// The support from the next tick on: single support on `Some(foot)` re-anchors on it at
+    /// its current estimated world position (support switch); `None` (double support) keeps
+    /// the anchor foot.
+    pub fn set_support(&mut self, single: Option<Foot>) {
+        self.single_support = single.is_some();
+        if let Some(foot) = single {
+            if foot != self.stance && self.started {
+                self.anchor = self.terms.foot(foot).position;
+            }
+            self.stance = foot;
         }
-        self.stance = foot;
     }
 
     /// The rigid-body model at the last estimate (D, h, Jacobians, points in the world frame).
@@ -166,9 +175,11 @@ impl Estimator {
         let accel = imu - w_dot * Vector2::new(r.y, -r.x) + w * w * r;
         let blend = dt / (self.params.fusion_time_constant + dt);
         self.velocity += accel * dt;
-        // An unloaded stance foot (its switch open) may slide: its kinematics say nothing of
-        // the base then, which coasts on the accelerometer, and the anchor follows the foot.
-        let hip = if !s.contact[self.stance.index()] {
+        // In single support an open stance switch means an unloaded foot that may slide: its
+        // kinematics say nothing of the base then, which coasts on the accelerometer, and the
+        // anchor follows the foot. (In double support the controller may unload the anchor
+        // foot while the other carries the robot.)
+        let hip = if self.single_support && !s.contact[self.stance.index()] {
             let hip = self.last_hip + self.velocity * dt;
             self.anchor = hip + foot.position;
             hip
@@ -232,7 +243,7 @@ mod tests {
         let mut e = estimator();
         e.update(&standing(0.0)).unwrap();
         let before = e.estimate.q;
-        e.set_stance(Foot::Left);
+        e.set_support(Some(Foot::Left));
         e.update(&standing(0.002)).unwrap();
         assert!((e.estimate.q - before).norm() < 1e-12);
         assert_eq!(e.stance(), Foot::Left);
@@ -258,10 +269,12 @@ mod tests {
 
     #[test]
     fn an_unloaded_stance_foot_leaves_the_base_to_the_accelerometer() {
-        // The same 1 m/s² forward, but the stance (right) switch is open: no kinematic pull
+        // The same 1 m/s² forward in single support on the right foot, whose switch is open
+        // (the left one's closing does not matter): no kinematic pull
         // toward rest, the velocity integrates freely to 0.1 m/s and the hip moves with it.
         let mut e = estimator();
         e.update(&standing(0.0)).unwrap();
+        e.set_support(Some(Foot::Right));
         let x0 = e.estimate.q[dof::X];
         let mut s = standing(0.0);
         s.imu_accel = [1.0, 9.81];
