@@ -92,11 +92,7 @@ impl Default for GaitParams {
             late_foot_speed: 1.0,
             late_com_speed: 0.7,
             swing_clearance: 0.07,
-            max_slope: std::env::var("MAXS")
-                .ok()
-                .and_then(|v| v.parse::<f64>().ok())
-                .unwrap_or(21.0)
-                .to_radians(),
+            max_slope: 21f64.to_radians(),
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
