@@ -9,8 +9,9 @@
 //!
 //! Speed errors are MuJoCo's true CoM v_x at the touchdowns after the 3 start-up steps
 //! (walk_summary.rs). What the controller achieves so far runs (flat 20 s at 0.3 and 0.1 m/s,
-//! with noise, the large robot on flat); the acceptance criteria it does not meet yet are
-//! ignored with the figures measured at the commit that set the reason.
+//! with noise, the large robot on flat; 20 s on the course without falling, both robots); the
+//! acceptance criteria it does not meet yet are ignored with the figures measured at the
+//! commit that set the reason.
 
 use slipwalk::Config;
 use slipwalk_sim::push::Push;
@@ -52,7 +53,7 @@ fn flat_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured 0.060 m/s: the touchdown speed overshoots to 0.36 m/s after start-up"]
+#[ignore = "measured 0.078 m/s: touchdown speeds 0.25-0.38 m/s in steady walking"]
 fn flat_at_0_3() {
     let run = walk("flat", 0.3, |_| {});
     assert_walked(&run);
@@ -60,8 +61,19 @@ fn flat_at_0_3() {
     assert!(error <= 0.03, "max speed error {error}");
 }
 
+/// The part of criterion 2 the controller meets: 20 s on the course without falling, past the
+/// undulating ground into the rough one.
 #[test]
-#[ignore = "measured: falls on the second step down, fault at 4.1 s, x = 1.15 m"]
+fn course_20_s_without_falling() {
+    let run = walk("course", 0.3, |_| {});
+    assert_walked(&run);
+    let end_x = run.ticks.last().unwrap().truth.com[0];
+    assert!(end_x > 5.0, "ended at x = {end_x}");
+}
+
+#[test]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.35 m (mean 0.279 m/s) with a max \
+            touchdown speed error of 0.448 m/s"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -83,7 +95,8 @@ fn touchdowns(speed: f64) -> Vec<f64> {
 }
 
 #[test]
-#[ignore = "measured: a ±5 N·s push at 5.1 s (0.3 m/s) ends in a fall within 0.6 s"]
+#[ignore = "measured: every ±5 N·s case falls (0.1 and 0.3 m/s); ±3 N·s at 0.3 m/s \
+            survives at 0.4 of stance only"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         let td = touchdowns(speed);
@@ -126,7 +139,8 @@ fn pushes_in_single_support() {
 }
 
 #[test]
-#[ignore = "measured: falls on the stairs down at 4.4 s, as without noise"]
+#[ignore = "measured: seeds 2 and 3 walk 20 s, seed 1 falls on the ramp down at 9.4 s; \
+            22 of seeds 0-63 walk the 20 s"]
 fn course_with_noise() {
     for seed in [1, 2, 3] {
         assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));
@@ -134,7 +148,6 @@ fn course_with_noise() {
 }
 
 #[test]
-#[ignore = "measured: crosses stairs and slopes, falls at 12.0 s, x = 4.0 m"]
 fn large_robot_course() {
     let run = walk("large/course", 0.3, |_| {});
     assert_eq!(run.summary.robot, slipwalk_sim::robot_preset::Robot::Large);

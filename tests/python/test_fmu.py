@@ -140,15 +140,7 @@ def test_illegal_calls_return_an_error(fmu_path):
     s.freeInstance()
 
 
-# The co-simulation falls where `slipwalk walk` in process does: the controller's own limit.
-NOT_YET_WALKING = pytest.mark.xfail(
-    reason="issue 5: the walking controller falls on the course stepping down the stairs "
-    "(in process too: `slipwalk walk --inprocess --scene course` faults at 4.1 s, x = 1.15 m)",
-    strict=True,
-)
-
-
-@pytest.mark.parametrize("scene", ["flat", pytest.param("course", marks=NOT_YET_WALKING)])
+@pytest.mark.parametrize("scene", ["flat", "course"])
 def test_cosimulation_walks_20_s_without_falling(fmu_path, cosim, scene):
     r = cosim.run(SCENES / f"{scene}.xml", 20.0, fmu_path)
     assert r.fall is None, f"fell ({r.fall}) at {r.fall_time} s after {r.distance:.3f} m"
