@@ -69,10 +69,11 @@ pub struct StiffnessSettings {
     /// target is out of reach, at the minimum on the bounds once a full step gains < 0.1 % of
     /// the cost, or, once the point is accepted (and clear of the leg margin), once a step
     /// gains < 3 %: polishing an accepted point further moves the touchdown by a fraction of
-    /// the tolerance and costs most of the evaluations. At most 12 iterations (a bounded solve
-    /// for the 500 Hz loop): every solve that converges in the stiffness bench's 185 states
-    /// needs ≤ 11; the longer ones crawl toward the boundary minimum of an out-of-reach
-    /// target (`IterationLimit`, the caller keeps its `u`).
+    /// the tolerance and costs most of the evaluations. At most 8 iterations (a bounded solve
+    /// for the 500 Hz loop: the touchdown tick of the course run stays under 300 µs, 12
+    /// iterations took it to 330–450 µs); the slip experiment's 20 steps all converge within
+    /// them; longer solves crawl toward the boundary minimum of an out-of-reach target
+    /// (`IterationLimit`, the caller keeps its `u`).
     pub solver: LmSettings,
 }
 
@@ -83,7 +84,7 @@ impl Default for StiffnessSettings {
             leg_margin: 1e-3,
             acceptance: 1.0,
             solver: LmSettings {
-                max_iterations: 12,
+                max_iterations: 8,
                 residual_tolerance: 0.1,
                 cost_tolerance: 1e-3,
                 acceptable_cost_tolerance: 0.03,
