@@ -6,6 +6,7 @@ pub mod fall;
 pub mod frame_overlay;
 pub mod gif_writer;
 pub mod ground_truth;
+pub mod margins;
 pub mod measurement;
 pub mod name_binding;
 pub mod plot;

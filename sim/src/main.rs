@@ -12,7 +12,7 @@ use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
 use slipwalk_sim::walk_video::VideoSettings;
-use slipwalk_sim::{csv, scene, stats, walk_report};
+use slipwalk_sim::{csv, margins, scene, stats, walk_report};
 
 #[derive(Parser)]
 #[command(
@@ -90,11 +90,23 @@ enum Command {
         #[arg(long, value_name = "WxH[@FPS]", default_value = "480x270@25")]
         video_size: VideoSettings,
     },
+    /// Robustness margins (issue 5): ±1…10 N·s pushes in early, mid and late single support
+    /// at 0.1 and 0.3 m/s, and single steps of 1…10 cm up and down with exact sensors and
+    /// noise seeds. Writes DIR/margins.md (and the step scenes).
+    Margins {
+        /// Noise seeds per step height and direction.
+        #[arg(long, default_value_t = 8)]
+        seeds: u64,
+        /// Output directory.
+        #[arg(long, default_value = "out/margins")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Slip { steps, out } => slip(steps, &out),
+        Command::Margins { seeds, out } => margins(seeds, &out),
         Command::Walk {
             scene,
             robot,
@@ -163,6 +175,23 @@ fn walk_cli(options: &WalkOptions, ground_truth: bool, out: &Path) -> Result<(),
         );
     }
     println!("wrote {}/{{{}}}", out.display(), files.join(", "));
+    Ok(())
+}
+
+fn margins(seeds: u64, out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let plan = margins::MarginPlan {
+        seeds,
+        ..Default::default()
+    };
+    let report = margins::run_margins(&plan, out, |done, total| {
+        eprint!("\rslipwalk margins: {done}/{total} runs");
+    })
+    .map_err(|e| e.to_string())?;
+    eprintln!();
+    write(&out.join("margins.md"), &report)?;
+    println!("{report}");
+    println!("wrote {}/margins.md", out.display());
     Ok(())
 }
 

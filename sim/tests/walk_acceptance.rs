@@ -14,7 +14,7 @@
 //! commit that set the reason.
 
 use slipwalk::Config;
-use slipwalk_sim::push::Push;
+use slipwalk_sim::margins::{self, PushTrial};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions, WalkRun};
 
@@ -53,7 +53,8 @@ fn flat_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured 0.078 m/s: touchdown speeds 0.25-0.38 m/s in steady walking"]
+#[ignore = "measured 0.078 m/s: the 4th touchdown is at 0.222 m/s (start-up), steady ones at \
+            0.305-0.312 m/s"]
 fn flat_at_0_3() {
     let run = walk("flat", 0.3, |_| {});
     assert_walked(&run);
@@ -87,52 +88,21 @@ fn course_at_0_3() {
     assert!(longest < slack, "spring length {longest} ≥ slack {slack}");
 }
 
-/// Touchdown times of an unpushed run, to place pushes in single support.
-fn touchdowns(speed: f64) -> Vec<f64> {
-    let run = walk("push", speed, |o| o.duration = 8.0);
-    assert_walked(&run);
-    run.steps.iter().map(|s| s.time).collect()
-}
-
 #[test]
-#[ignore = "measured: every ±5 N·s case falls (0.1 and 0.3 m/s); ±3 N·s at 0.3 m/s \
-            survives at 0.4 of stance only"]
+#[ignore = "measured: every ±5 N·s case falls (0.1 and 0.3 m/s); even ±1 N·s leaves touchdown \
+            speed errors of 0.07-0.17 m/s from the 3rd touchdown on (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
-        let td = touchdowns(speed);
-        // The stance that starts at touchdown 6 (after the start-up, in steady walking).
-        let (start, end) = (td[5], td[6]);
+        let td = margins::touchdowns(speed).unwrap();
         for fraction in [0.1, 0.4, 0.7] {
             for impulse in [5.0, -5.0] {
-                let push = Push {
-                    time: start + fraction * (end - start),
+                let trial = PushTrial {
+                    speed,
+                    fraction,
                     impulse,
-                    duration: 0.1,
                 };
-                let run = walk("push", speed, |o| {
-                    o.duration = 10.0;
-                    o.pushes = vec![push];
-                });
-                let tag = format!("{speed} m/s, {impulse} N·s at {fraction} of stance");
-                assert!(!run.summary.fell, "{tag}: fell");
-                let after: Vec<_> = run
-                    .steps
-                    .iter()
-                    .filter(|s| s.time > push.time + push.duration)
-                    .collect();
-                assert!(
-                    after.len() > 4,
-                    "{tag}: {} steps after the push",
-                    after.len()
-                );
-                for s in &after[2..] {
-                    let error = (s.com_vel[0] - speed).abs();
-                    assert!(
-                        error <= 0.05,
-                        "{tag}: touchdown {} speed error {error}",
-                        s.n
-                    );
-                }
+                let outcome = margins::push_trial(&trial, &td).unwrap();
+                assert!(outcome.passed(), "{trial:?}: {outcome:?}");
             }
         }
     }
@@ -140,7 +110,7 @@ fn pushes_in_single_support() {
 
 #[test]
 #[ignore = "measured: seeds 2 and 3 walk 20 s, seed 1 falls on the ramp down at 9.4 s; \
-            22 of seeds 0-63 walk the 20 s"]
+            19 of seeds 0-63 walk the 20 s"]
 fn course_with_noise() {
     for seed in [1, 2, 3] {
         assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));
