@@ -10,7 +10,8 @@
 //! - [`wbc`]: the whole-body controller (§3.3–3.4, Table 1, Eqs. 13–16);
 //! - [`estimator`]: the floating-base state from IMU, encoders and contacts;
 //! - [`gait`]: the walking state machine (§2.2–2.4, §4.1), with [`swing_foot`]'s trajectory;
-//! - [`Controller`]: `Sensors` in, `Actuation` out, once per 2 ms tick.
+//! - [`Controller`]: `Sensors` in, `Actuation` out, once per 2 ms tick; [`packed`]: an
+//!   `Actuation` as a flat array for hosts that pass numbers.
 
 pub mod config;
 pub mod controller;
@@ -19,6 +20,7 @@ pub mod gait;
 pub mod hqp;
 pub mod io;
 pub mod model;
+pub mod packed;
 pub mod params;
 pub mod slip;
 pub mod swing_foot;

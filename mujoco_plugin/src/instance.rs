@@ -61,6 +61,11 @@ impl Instance {
             .map(|seed| SensorNoise::new(seed, NoiseSigmas::for_weight(self.binding.weight)));
     }
 
+    /// The controller's output of its last tick (zero torque, standing, before the first).
+    pub fn last(&self) -> &Actuation {
+        &self.last
+    }
+
     /// After the sensors: step the controller if a control period has begun.
     ///
     /// # Safety

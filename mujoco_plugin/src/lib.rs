@@ -11,7 +11,12 @@
 //! - `init` parses and binds; an error goes to `mju_warning` naming the key and the value, and
 //!   `init` returns −1 (the host's compile fails: Python `ValueError`, mujoco-rs `Err`).
 //!   Every callback runs inside `catch_unwind`; nothing calls `mju_error`.
-//! - State per instance in `d->plugin_data`; no global mutable state.
+//! - State per instance in `d->plugin_data`; no global mutable state. Each instance also
+//!   publishes its last controller tick in `d->plugin_state` (from
+//!   `m->plugin_stateadr[instance]`, [`slipwalk::packed::PACKED_LEN`] values: status, torques,
+//!   touchdowns, phase, spring, CoM estimate and reference, foot target, timings, the last
+//!   touchdown's state and solve), laid out as [`slipwalk::packed`] says; `slipwalk walk` reads
+//!   its diagnostics from there. `reset` writes the standing state there.
 //! - `mj_copyData`: the destination keeps its own instance (MuJoCo keeps `dest->plugin_data`;
 //!   its `init` made it) and `copy` overwrites it with a clone of the source's: controller
 //!   (estimator, gait phase, spring, QP state), schedule, held torque and noise generator. The
@@ -37,6 +42,7 @@ use mujoco_rs::mujoco_c::{
     mjtPluginCapabilityBit, mjtStage, mju_warning,
 };
 use slipwalk::Controller;
+use slipwalk::packed::PACKED_LEN;
 
 use binding::Binding;
 use instance::Instance;
@@ -102,8 +108,9 @@ unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, 
     Ok(Instance::new(controller, binding, config.noise))
 }
 
+/// Each instance publishes its last tick in `plugin_state` ([`slipwalk::packed`]).
 unsafe extern "C" fn nstate(_m: *const mjModel, _instance: c_int) -> c_int {
-    0
+    PACKED_LEN as c_int
 }
 
 unsafe extern "C" fn init(m: *const mjModel, d: *mut mjData, instance: c_int) -> c_int {
@@ -172,7 +179,7 @@ unsafe extern "C" fn copy(
 
 unsafe extern "C" fn reset(
     _m: *const mjModel,
-    _state: *mut mjtNum,
+    state: *mut mjtNum,
     plugin_data: *mut c_void,
     _instance: c_int,
 ) {
@@ -180,6 +187,11 @@ unsafe extern "C" fn reset(
         // SAFETY: plugin_data is the pointer `init` stored (or null).
         if let Some(i) = unsafe { (plugin_data as *mut Instance).as_mut() } {
             i.reset();
+            if !state.is_null() {
+                // SAFETY: MuJoCo passes this instance's PACKED_LEN state values.
+                let state = unsafe { std::slice::from_raw_parts_mut(state, PACKED_LEN) };
+                state.copy_from_slice(&i.last().pack());
+            }
         }
     })
 }
@@ -198,6 +210,10 @@ unsafe extern "C" fn compute(
             };
             if capability == mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int {
                 i.sense(&*m, &*d);
+                let adr = *(*m).plugin_stateadr.add(instance as usize) as usize;
+                // SAFETY: the instance owns PACKED_LEN values from its state address.
+                std::slice::from_raw_parts_mut((*d).plugin_state.add(adr), PACKED_LEN)
+                    .copy_from_slice(&i.last().pack());
             } else if capability == mjtPluginCapabilityBit::mjPLUGIN_ACTUATOR as c_int {
                 i.actuate(&*m, &mut *d);
             }

@@ -1,9 +1,13 @@
 //! The scene's `slipwalk.walker` plugin actuators (models/walker.xml): which actuator drives
-//! which joint, to read back the torques the plugin applies, and their groups, to disable them
-//! for the in-process path.
+//! which joint, to read back the torques the plugin applies and the diagnostics its instance
+//! publishes in `plugin_state` ([`slipwalk::packed`]), and their groups, to disable them for
+//! the in-process path.
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
+
+use slipwalk::Actuation;
+use slipwalk::packed::PACKED_LEN;
 
 use crate::name_binding::{self, BindError};
 use crate::sensor_map::JOINTS;
@@ -13,6 +17,8 @@ use crate::sensor_map::JOINTS;
 pub struct PluginActuators {
     force: [usize; 4],
     gear: [f64; 4],
+    /// Address of the driving instance's `plugin_state`.
+    state: usize,
 }
 
 /// `mjOPTION.disableactuator` bits of the groups of every plugin actuator in `model`.
@@ -30,6 +36,7 @@ impl PluginActuators {
     pub fn new(model: &MjModel) -> Result<Self, BindError> {
         let mut force = [0; 4];
         let mut gear = [0.0; 4];
+        let mut instance = 0;
         for (i, joint) in JOINTS.iter().enumerate() {
             let j = name_binding::id(model, MjtObjBase::mjOBJ_JOINT, joint)?;
             let a = (0..model.actuator_plugin().len())
@@ -43,8 +50,22 @@ impl PluginActuators {
             let out = model.actuator_outadr()[a] as usize;
             force[i] = out;
             gear[i] = model.actuator_gear()[out][0];
+            instance = model.actuator_plugin()[a] as usize;
         }
-        Ok(Self { force, gear })
+        Ok(Self {
+            force,
+            gear,
+            state: model.plugin_stateadr()[instance] as usize,
+        })
+    }
+
+    /// The instance's last controller tick as it published it (`None` if the state does not
+    /// hold one: a plugin library of another layout).
+    pub fn actuation<M: ModelType>(&self, data: &MjData<M>) -> Option<Actuation> {
+        let state = data
+            .plugin_state()
+            .get(self.state..self.state + PACKED_LEN)?;
+        Actuation::unpack(state)
     }
 
     /// The joint torques the plugin writes (after `mj_fwdActuation`).

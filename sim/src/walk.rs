@@ -369,11 +369,13 @@ impl<W: Walker> Drive<W> {
                 // The tick's mj_forward applied the previous torques before the plugin stepped;
                 // recompute the actuation stage to read the new ones (mj_step recomputes it).
                 data.fwd_actuation();
-                Actuation {
-                    torque: plugin.read(data),
+                let torque = plugin.read(data);
+                let mut out = plugin.actuation(data).unwrap_or(Actuation {
                     status: Status::Walking,
-                    diagnostics: Diagnostics::default(),
-                }
+                    ..Actuation::default()
+                });
+                out.torque = torque;
+                out
             }
         }
     }
@@ -444,7 +446,11 @@ where
         let state = truth.read(&mut data);
         let t0 = Instant::now();
         let out = drive.tick(&mut data, &input);
-        let tick_us = t0.elapsed().as_secs_f64() * 1e6;
+        // The plugin stepped inside this tick's mj_forward and timed itself.
+        let tick_us = match drive {
+            Drive::Plugin(_) => out.diagnostics.tick_us,
+            Drive::InProcess { .. } => t0.elapsed().as_secs_f64() * 1e6,
+        };
         let time = data.time();
         if let Some(td) = out.diagnostics.touchdown {
             steps.push(step_record(&steps, time, &out.diagnostics, td, &state));

@@ -1,6 +1,7 @@
 //! Issue 6: `slipwalk walk` through the `slipwalk.walker` MuJoCo plugin (libslipwalk_mujoco.so,
 //! built by `cargo build --release -p slipwalk-mujoco`; `cargo xtask test` does it first) and
-//! through the in-process controller give the same trajectory on flat ground.
+//! through the in-process controller give the same trajectory on flat ground, and the plugin
+//! hands the runner the same diagnostics (published in `plugin_state`).
 
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
@@ -43,6 +44,29 @@ fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
         }
     }
     assert!(worst <= 1e-9, "largest difference {worst:e}");
+    // The diagnostics the plugin published: the same touchdowns, spring and status per tick.
+    assert!(plugin.steps.len() > 15, "{} touchdowns", plugin.steps.len());
+    assert_eq!(plugin.steps.len(), inprocess.steps.len());
+    for (p, i) in plugin.steps.iter().zip(&inprocess.steps) {
+        assert_eq!((p.n, p.time, p.stance), (i.n, i.time, i.stance));
+        assert_eq!(p.spring, i.spring);
+        assert_eq!(p.touchdown.solve_status, i.touchdown.solve_status);
+        for (x, y) in p.touchdown.state.iter().zip(i.touchdown.state) {
+            assert!((x - y).abs() <= 1e-9);
+        }
+    }
+    for (p, i) in plugin.ticks.iter().zip(&inprocess.ticks) {
+        assert_eq!(p.status, i.status);
+        assert_eq!(p.diagnostics.step, i.diagnostics.step);
+        for (x, y) in p
+            .diagnostics
+            .com_reference
+            .iter()
+            .zip(i.diagnostics.com_reference)
+        {
+            assert!((x - y).abs() <= 1e-9);
+        }
+    }
     // The runs walked (not stood still): the hip moved forward.
     let end = &plugin.ticks.last().unwrap().truth;
     assert!(

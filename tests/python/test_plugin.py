@@ -204,3 +204,29 @@ def test_two_robots_walk_independently():
     np.testing.assert_allclose(d.qpos[:7], s.qpos, atol=1e-6)
     np.testing.assert_allclose(d.qpos[7:], s.qpos, atol=1e-6)
     assert d.qpos[0] > 0.05 and d.qpos[7] > 0.05 and d.qpos[1] > 0.3 and d.qpos[8] > 0.3
+
+
+# slipwalk::packed's layout of the diagnostics each instance publishes in plugin_state.
+STATUS, STEP, STANCE, SPRING, COM_ESTIMATE, PACKED_LEN = 0, 5, 6, slice(8, 12), slice(12, 16), 34
+
+
+def test_diagnostics_are_published_in_plugin_state():
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    assert m.npluginstate == PACKED_LEN and m.plugin_stateadr[0] == 0
+    d = start(m)
+    mujoco.mj_forward(m, d)
+    assert d.plugin_state[STATUS] == 0 and d.plugin_state[STEP] == 0  # standing
+    steps = []
+    while d.time < 3.0:
+        mujoco.mj_step(m, d)
+        steps.append(d.plugin_state[STEP])
+    s = d.plugin_state
+    assert s[STATUS] == 1, s[STATUS]  # walking
+    assert steps == sorted(steps) and s[STEP] >= 8, s[STEP]
+    assert s[STANCE] in (0.0, 1.0)
+    assert np.all(s[SPRING][:2] > 100.0) and np.all(s[SPRING][2:] >= 0.0)
+    # The CoM estimate (frame of the first stance foot) moved forward with the robot.
+    assert s[COM_ESTIMATE][0] > 0.4 and 0.3 < s[COM_ESTIMATE][1] < 0.5
+    # Reset writes the standing state.
+    mujoco.mj_resetData(m, d)
+    assert d.plugin_state[STATUS] == 0 and d.plugin_state[STEP] == 0

@@ -192,9 +192,10 @@ fn cargo() -> Command {
 }
 
 /// The paper's terrain course (§4.1, Fig. 6) walked in MuJoCo, with its report in out/course.
-/// In process: the plugin path does not yet hand the controller's diagnostics (steps, springs,
-/// timings) back to the runner, and the report needs them.
+/// Through the scenes' `slipwalk.walker` plugin (the default path), which hands its
+/// diagnostics to the runner in `plugin_state`; the plugin library is built first.
 fn demo(args: &[String]) -> Result {
+    run(cargo().args(["build", "--release", "--quiet", "-p", "slipwalk-mujoco"]))?;
     run(cargo()
         .args([
             "run",
@@ -205,7 +206,7 @@ fn demo(args: &[String]) -> Result {
             "--",
             "walk",
         ])
-        .args(["--inprocess", "--scene", "course", "--duration", "20"])
+        .args(["--scene", "course", "--duration", "20"])
         .args(args))
 }
 
