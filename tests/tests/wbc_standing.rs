@@ -141,10 +141,8 @@ fn tracks_a_com_sway_of_3_cm_at_1_hz() {
     assert!(amplitude > 0.025, "the CoM did not sway ({amplitude} m)");
 }
 
-/// A CoM acceleration that needs more torque than a 1.5 N·m limit: the torques sit exactly at
-/// the limit and the CoM accelerates toward the request as far as they allow.
-#[test]
-fn torque_limit_is_exact_when_the_request_exceeds_it() {
+/// The model terms at keyframe `walk_start` of the flat scene (at rest on both feet).
+fn walk_start_terms() -> ModelTerms {
     let plant = Plant::flat();
     let model = &plant.model;
     let mut data = model.make_data();
@@ -156,7 +154,14 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
     let robot = RobotModel::new(&RobotParams::table2()).unwrap();
     let q = Vector7::from_column_slice(data.qpos());
     let qd = Vector7::from_column_slice(data.qvel());
-    let terms = robot.terms(&q, &qd).unwrap();
+    robot.terms(&q, &qd).unwrap()
+}
+
+/// A CoM acceleration that needs more torque than a 1.5 N·m limit: the torques sit exactly at
+/// the limit and the CoM accelerates toward the request as far as they allow.
+#[test]
+fn torque_limit_is_exact_when_the_request_exceeds_it() {
+    let terms = walk_start_terms();
     let limit = 1.5;
     let mut params = WbcParams::for_robot(&RobotParams::table2());
     params.torque_limit = limit;
@@ -204,18 +209,7 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
 /// limit is tan(atan 0.2 − 8°) = 0.058 and the forces stay within it.
 #[test]
 fn friction_cones_tilt_with_the_slope() {
-    let plant = Plant::flat();
-    let model = &plant.model;
-    let mut data = model.make_data();
-    let key = model
-        .name_to_id(MjtObjBase::mjOBJ_KEY, "walk_start")
-        .unwrap();
-    data.reset_keyframe(key).unwrap();
-    data.forward();
-    let robot = RobotModel::new(&RobotParams::table2()).unwrap();
-    let q = Vector7::from_column_slice(data.qpos());
-    let qd = Vector7::from_column_slice(data.qvel());
-    let terms = robot.terms(&q, &qd).unwrap();
+    let terms = walk_start_terms();
     let mut params = WbcParams::for_robot(&RobotParams::table2());
     params.friction = 0.2;
     let mut wbc = Wbc::new(params).unwrap();
