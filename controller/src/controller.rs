@@ -94,6 +94,17 @@ impl Controller {
         &self.config
     }
 
+    /// Changes the desired walking speed while running (a host's tunable parameter): validated
+    /// as [`Config::speed`]; the gait ramps to it step by step. On error nothing changes.
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), ConfigError> {
+        let mut config = self.config;
+        config.speed = speed;
+        config.validate()?;
+        self.config = config;
+        self.gait.set_speed(speed);
+        Ok(())
+    }
+
     /// The whole-body controller, for its level reports.
     pub fn wbc(&self) -> &Wbc {
         &self.wbc
@@ -185,5 +196,20 @@ impl Controller {
             *t = (-self.config.fault_damping * qd[j]).clamp(-limit, limit);
         }
         Status::Fault
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn set_speed_validates_and_keeps_the_old_speed_on_error() {
+        let mut c = Controller::new(Config::paper()).unwrap();
+        assert!(c.set_speed(5.0).is_err());
+        assert!(c.set_speed(f64::NAN).is_err());
+        assert_eq!(c.config().speed, 0.3);
+        c.set_speed(0.1).unwrap();
+        assert_eq!(c.config().speed, 0.1);
     }
 }

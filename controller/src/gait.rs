@@ -187,6 +187,12 @@ impl Gait {
         }
     }
 
+    /// A new desired speed (m/s): the commanded one ramps toward it by
+    /// [`GaitParams::speed_ramp`] per step; from standing, `speed > 0` starts the walk.
+    pub fn set_speed(&mut self, speed: f64) {
+        self.speed = speed;
+    }
+
     /// Back to standing, with the initial spring.
     pub fn reset(&mut self) {
         *self = Self::new(self.params, self.slip, self.speed);

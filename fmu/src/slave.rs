@@ -14,13 +14,14 @@
 //! tick since initialization ([`Slave::log`]) and deserializing replays them into a fresh
 //! controller (deterministic: bit-identical to the original). That input log is why `doStep`
 //! still appends 105 bytes per tick; with a stopTime it is reserved at initialization and
-//! `doStep` does not allocate, without one it grows by doubling.
+//! `doStep` does not allocate, without one it grows by doubling. A change of the tunable speed
+//! in step mode is logged with the tick it precedes ([`Slave::tuned`]) and replayed there.
 
 use slipwalk::{Config, ConfigError, Controller, Sensors};
 use std::fmt;
 
 use crate::state_machine::State;
-use crate::variables::{Inputs, Kind, Outputs, Parameters, Slot, VARIABLES, Variable};
+use crate::variables::{Inputs, Kind, Outputs, Parameters, SPEED, Slot, VARIABLES, Variable};
 
 /// The controller period (paper §1) and DefaultExperiment stepSize.
 pub const CONTROL_PERIOD: f64 = 0.002;
@@ -113,18 +114,31 @@ impl Default for Record {
     }
 }
 
-/// What an FMUstate holds: the record, a clone of the controller and the input log.
+/// A change of the tunable speed in step mode: before tick `tick` (counted from
+/// initialization) the speed went from `previous` to `speed`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tuning {
+    pub tick: u64,
+    pub previous: f64,
+    pub speed: f64,
+}
+
+/// What an FMUstate holds: the record, a clone of the controller, the input log and the
+/// tunings.
 #[derive(Debug, Clone)]
 pub struct SavedState {
     pub record: Record,
     controller: Option<Controller>,
     pub log: Vec<Sensors>,
+    pub tuned: Vec<Tuning>,
 }
 
 impl SavedState {
-    /// The state of a slave that ran the ticks of `log` with `record`'s parameters: a fresh
-    /// controller replays them (a deserialized FMUstate).
-    pub fn replay(record: Record, log: Vec<Sensors>) -> Result<Self, FmuError> {
+    /// The state of a slave that ran the ticks of `log` (and the speed changes of `tuned`)
+    /// with `record`'s parameters: a fresh controller replays them (a deserialized FMUstate).
+    /// The controller starts at the speed in effect at initialization: the first tuning's
+    /// `previous`, `record`'s speed if nothing was tuned.
+    pub fn replay(record: Record, log: Vec<Sensors>, tuned: Vec<Tuning>) -> Result<Self, FmuError> {
         if log.len() as u64 != record.ticks || (!record.initialized && record.ticks > 0) {
             return Err(FmuError::BadState(format!(
                 "{} logged ticks for {} ticks run",
@@ -132,11 +146,31 @@ impl SavedState {
                 record.ticks
             )));
         }
+        let ordered = tuned.windows(2).all(|w| w[0].tick <= w[1].tick);
+        if !ordered
+            || tuned.last().is_some_and(|t| t.tick > record.ticks)
+            || (!record.initialized && !tuned.is_empty())
+        {
+            return Err(FmuError::BadState("speed changes out of order".into()));
+        }
         let controller = if record.initialized {
-            let mut c = Controller::new(record.parameters.apply(Config::paper()))
+            let mut start = record.parameters;
+            if let Some(first) = tuned.first() {
+                start.values[SPEED] = first.previous;
+            }
+            let mut c = Controller::new(start.apply(Config::paper()))
                 .map_err(|e| FmuError::BadState(e.to_string()))?;
-            for s in &log {
+            let mut pending = tuned.iter().peekable();
+            for (k, s) in log.iter().enumerate() {
+                while let Some(t) = pending.next_if(|t| t.tick == k as u64) {
+                    c.set_speed(t.speed)
+                        .map_err(|e| FmuError::BadState(e.to_string()))?;
+                }
                 c.step(s);
+            }
+            for t in pending {
+                c.set_speed(t.speed)
+                    .map_err(|e| FmuError::BadState(e.to_string()))?;
             }
             Some(c)
         } else {
@@ -146,6 +180,7 @@ impl SavedState {
             record,
             controller,
             log,
+            tuned,
         })
     }
 }
@@ -157,6 +192,8 @@ pub struct Slave {
     controller: Option<Controller>,
     /// The sensors of every tick run since initialization (for the byte form only).
     log: Vec<Sensors>,
+    /// The speed changes since initialization (for the byte form only).
+    tuned: Vec<Tuning>,
 }
 
 fn variable(vr: u32, kind: Kind) -> Result<&'static Variable, FmuError> {
@@ -212,6 +249,7 @@ impl Slave {
         r.time = r.start_time;
         r.ticks = 0;
         self.log.clear();
+        self.tuned.clear();
         // A run of known length does not allocate while it steps.
         if let Some(stop) = r.stop_time {
             let ticks = ((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize + 1;
@@ -252,12 +290,15 @@ impl Slave {
         }
     }
 
-    /// Whether `v` may be set now: parameters before initialization ends, inputs until
-    /// termination.
+    /// Whether `v` may be set now: parameters before initialization ends (the speed also
+    /// between steps), inputs until termination.
     fn settable(&self, v: &'static Variable) -> Result<(), FmuError> {
         let state = self.record.state;
         let ok = match v.slot {
-            Slot::Parameter(_) => matches!(state, State::Instantiated | State::InitializationMode),
+            Slot::Parameter(i) => {
+                matches!(state, State::Instantiated | State::InitializationMode)
+                    || (i == SPEED && state == State::StepComplete)
+            }
             Slot::RealInput(_) | Slot::BooleanInput(_) => true,
             Slot::RealOutput(_) | Slot::Status => false,
         };
@@ -271,7 +312,8 @@ impl Slave {
         }
     }
 
-    /// Sets all or, on the first refused value, none.
+    /// Sets all or, on the first refused value, none. The speed set between steps goes to the
+    /// running controller (validated there first).
     pub fn set_reals(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmuError> {
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = variable(vr, Kind::Real)?;
@@ -282,15 +324,37 @@ impl Slave {
                     value,
                 });
             }
+            if let (Slot::Parameter(SPEED), Some(c)) = (v.slot, &self.controller) {
+                let mut config = *c.config();
+                config.speed = value;
+                config.validate().map_err(FmuError::Config)?;
+            }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
             match VARIABLES[vr as usize].slot {
+                Slot::Parameter(SPEED) if self.record.state == State::StepComplete => {
+                    self.tune_speed(value)
+                }
                 Slot::Parameter(i) => self.record.parameters.values[i] = value,
                 Slot::RealInput(i) => self.record.inputs.real[i] = value,
                 _ => unreachable!("settable() admits only parameters and inputs"),
             }
         }
         Ok(())
+    }
+
+    /// The speed between steps: to the controller (already validated) and the tuning log.
+    fn tune_speed(&mut self, speed: f64) {
+        let previous = self.record.parameters.values[SPEED];
+        if let Some(c) = self.controller.as_mut() {
+            let _ = c.set_speed(speed);
+        }
+        self.tuned.push(Tuning {
+            tick: self.record.ticks,
+            previous,
+            speed,
+        });
+        self.record.parameters.values[SPEED] = speed;
     }
 
     /// No Integer variable can be set: validates the references and refuses.
@@ -353,6 +417,7 @@ impl Slave {
             record: self.record,
             controller: self.controller.clone(),
             log: self.log.clone(),
+            tuned: self.tuned.clone(),
         }
     }
 
@@ -361,6 +426,7 @@ impl Slave {
         saved.record = self.record;
         saved.controller.clone_from(&self.controller);
         saved.log.clone_from(&self.log);
+        saved.tuned.clone_from(&self.tuned);
     }
 
     /// Back to `saved` (fmi2SetFMUstate): its controller is cloned, nothing is re-run.
@@ -368,6 +434,7 @@ impl Slave {
         self.record = saved.record;
         self.controller.clone_from(&saved.controller);
         self.log.clone_from(&saved.log);
+        self.tuned.clone_from(&saved.tuned);
     }
 
     /// The last tick's outputs.
@@ -431,15 +498,59 @@ mod tests {
             assert_eq!(s.time(), saved.record.time);
             assert_eq!(sway(&mut s, 100), ahead);
         }
-        let replayed = SavedState::replay(saved.record, saved.log.clone()).unwrap();
+        let replayed = SavedState::replay(saved.record, saved.log.clone(), vec![]).unwrap();
         s.restore(&replayed);
         assert_eq!(sway(&mut s, 100), ahead);
         let mut short = saved.log.clone();
         short.pop();
         assert!(matches!(
-            SavedState::replay(saved.record, short),
+            SavedState::replay(saved.record, short, vec![]),
             Err(FmuError::BadState(_))
         ));
+    }
+
+    #[test]
+    fn the_speed_is_tunable_between_steps_and_replays_where_it_was_set() {
+        let mut s = running();
+        sway(&mut s, 100);
+        // Out of range or non-finite: refused, nothing changes.
+        assert!(matches!(
+            s.set_reals(&[0], &[5.0]),
+            Err(FmuError::Config(_))
+        ));
+        assert!(s.set_reals(&[0], &[f64::NAN]).is_err());
+        assert_eq!(s.get_real(0).unwrap(), 0.3);
+        // Other parameters stay fixed in step mode.
+        assert!(matches!(
+            s.set_reals(&[1], &[0.41]),
+            Err(FmuError::NotSettable { .. })
+        ));
+        // Speed 0 keeps the robot standing past the 0.5 s start; 0.3 again starts the walk.
+        s.set_reals(&[0], &[0.0]).unwrap();
+        assert_eq!(s.get_real(0).unwrap(), 0.0);
+        sway(&mut s, 300);
+        let standing = s.snapshot();
+        s.set_reals(&[0], &[0.3]).unwrap();
+        sway(&mut s, 50);
+        let saved = s.snapshot();
+        assert_eq!(saved.tuned.len(), 2);
+        let ahead = sway(&mut s, 200);
+        // Replayed from the log, the tunings land on their ticks: the same future.
+        let replayed = SavedState::replay(saved.record, saved.log.clone(), saved.tuned.clone());
+        s.restore(&replayed.unwrap());
+        assert_eq!(sway(&mut s, 200), ahead);
+        // The controller a replay builds has the speed of its last tuning.
+        let speed = |saved: &SavedState| saved.controller.as_ref().unwrap().config().speed;
+        let back = SavedState::replay(
+            standing.record,
+            standing.log.clone(),
+            standing.tuned.clone(),
+        );
+        assert_eq!(speed(&back.unwrap()), 0.0);
+        assert_eq!(speed(&saved), 0.3);
+        let mut late = saved.tuned.clone();
+        late[0].tick = saved.record.ticks + 1;
+        assert!(SavedState::replay(saved.record, saved.log.clone(), late).is_err());
     }
 
     #[test]
@@ -482,7 +593,7 @@ mod tests {
         s.set_reals(&[0], &[0.25]).unwrap();
         s.exit_initialization_mode().unwrap();
         assert!(matches!(
-            s.set_reals(&[0], &[0.3]),
+            s.set_reals(&[1], &[0.41]),
             Err(FmuError::NotSettable { .. })
         ));
         assert_eq!(s.get_real(0).unwrap(), 0.25);

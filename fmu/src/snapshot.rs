@@ -1,15 +1,16 @@
 //! The byte form of an FMUstate (fmi2SerializeFMUstate): a tagged, versioned, little-endian
-//! dump of a [`SavedState`]'s record and input log that [`from_bytes`] checks completely, then
-//! replays into a fresh controller (the core has no byte form; see [`crate::slave`]).
+//! dump of a [`SavedState`]'s record, input log and speed changes that [`from_bytes`] checks
+//! completely, then replays into a fresh controller (the core has no byte form; see
+//! [`crate::slave`]).
 
 use slipwalk::Sensors;
 
 use crate::model_description::guid;
-use crate::slave::{FmuError, Record, SavedState};
+use crate::slave::{FmuError, Record, SavedState, Tuning};
 use crate::state_machine::State;
 use crate::variables::{N_PARAMETERS, N_REAL_INPUTS, N_REAL_OUTPUTS};
 
-const MAGIC: &[u8; 8] = b"SLIPFMU1";
+const MAGIC: &[u8; 8] = b"SLIPFMU2";
 
 struct Writer(Vec<u8>);
 
@@ -60,6 +61,12 @@ pub fn to_bytes(saved: &SavedState) -> Vec<u8> {
     w.u64(saved.log.len() as u64);
     for s in &saved.log {
         w.sensors(s);
+    }
+    w.u64(saved.tuned.len() as u64);
+    for t in &saved.tuned {
+        w.u64(t.tick);
+        w.f64(t.previous);
+        w.f64(t.speed);
     }
     w.0
 }
@@ -144,13 +151,29 @@ pub fn from_bytes(bytes: &[u8]) -> Result<SavedState, FmuError> {
     let stop_time = r.f64()?;
     let time = r.f64()?;
     let n = r.u64()? as usize;
-    // Each tick's record is 105 bytes: refuse a length the buffer cannot hold before allocating.
-    if n.checked_mul(105) != Some(r.0.len()) {
+    // Each tick's record is 105 bytes, each speed change's 24, after the 8 of their count:
+    // refuse lengths the buffer cannot hold before allocating.
+    if n.checked_mul(105).is_none_or(|b| b + 8 > r.0.len()) {
         return Err(FmuError::BadState(format!(
             "{n} ticks do not fit the buffer"
         )));
     }
     let log = (0..n).map(|_| r.sensors()).collect::<Result<Vec<_>, _>>()?;
+    let m = r.u64()? as usize;
+    if m.checked_mul(24) != Some(r.0.len()) {
+        return Err(FmuError::BadState(format!(
+            "{m} speed changes do not fit the buffer"
+        )));
+    }
+    let tuned = (0..m)
+        .map(|_| {
+            Ok(Tuning {
+                tick: r.u64()?,
+                previous: r.f64()?,
+                speed: r.f64()?,
+            })
+        })
+        .collect::<Result<Vec<_>, FmuError>>()?;
     let record = Record {
         state,
         parameters: crate::variables::Parameters { values: parameters },
@@ -168,7 +191,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<SavedState, FmuError> {
         initialized,
         ticks: n as u64,
     };
-    SavedState::replay(record, log)
+    SavedState::replay(record, log, tuned)
 }
 
 #[cfg(test)]
@@ -185,10 +208,16 @@ mod tests {
         s.enter_initialization_mode();
         s.exit_initialization_mode().unwrap();
         s.do_step(0.5, 0.011).unwrap();
+        s.set_reals(&[0], &[0.2]).unwrap();
+        s.do_step(0.511, 0.004).unwrap();
         let saved = s.snapshot();
+        assert_eq!(saved.tuned.len(), 1);
         let bytes = to_bytes(&saved);
         let back = from_bytes(&bytes).unwrap();
-        assert_eq!((back.record, &back.log), (saved.record, &saved.log));
+        assert_eq!(
+            (back.record, &back.log, &back.tuned),
+            (saved.record, &saved.log, &saved.tuned)
+        );
         assert_eq!(to_bytes(&back), bytes);
         for cut in [0, 7, 20, bytes.len() - 1] {
             assert!(from_bytes(&bytes[..cut]).is_err(), "{cut}");

@@ -45,10 +45,12 @@ impl Slot {
         }
     }
 
-    /// `variability`: parameters are fixed (the core builds its controller from them at
-    /// `fmi2ExitInitializationMode`), inputs continuous, outputs change at the 2 ms ticks.
+    /// `variability`: the desired speed is tunable (set between steps, the gait ramps to it),
+    /// the other parameters fixed (the core builds its controller from them at
+    /// `fmi2ExitInitializationMode`); inputs continuous, outputs change at the 2 ms ticks.
     pub fn variability(self) -> &'static str {
         match self {
+            Slot::Parameter(SPEED) => "tunable",
             Slot::Parameter(_) => "fixed",
             Slot::RealInput(_) => "continuous",
             Slot::BooleanInput(_) | Slot::RealOutput(_) | Slot::Status => "discrete",
@@ -84,6 +86,8 @@ const fn var(
 pub const N_PARAMETERS: usize = 15;
 /// Number of Real inputs.
 pub const N_REAL_INPUTS: usize = 12;
+/// The parameter index of the desired speed, the one tunable parameter.
+pub const SPEED: usize = 0;
 /// Number of Real outputs.
 pub const N_REAL_OUTPUTS: usize = 13;
 
@@ -93,9 +97,9 @@ use Slot::*;
 pub const VARIABLES: [Variable; N_PARAMETERS + N_REAL_INPUTS + 2 + N_REAL_OUTPUTS + 1] = [
     var(
         "speed",
-        Parameter(0),
+        Parameter(SPEED),
         Some("m/s"),
-        "Desired walking speed (0: stand)",
+        "Desired walking speed (0: stand); tunable between steps",
     ),
     var(
         "com_height",

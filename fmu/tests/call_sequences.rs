@@ -136,14 +136,16 @@ fn random_call(
             }
         }
         10 => {
-            let (vr, value) = match rng.below(3) {
+            let (vr, value) = match rng.below(4) {
                 0 => (15u32, 0.1),      // an input
-                1 => (0u32, 0.2),       // the speed parameter
+                1 => (0u32, 0.2),       // the speed parameter (tunable)
+                2 => (1u32, 0.4),       // the CoM height parameter (fixed)
                 _ => (16u32, f64::NAN), // a non-finite input
             };
             let want = match vr {
                 _ if value.is_nan() => ERR,
-                0 => expect(matches!(m.mode, Instantiated | Init)),
+                0 => expect(matches!(m.mode, Instantiated | Init | Stepping)),
+                1 => expect(matches!(m.mode, Instantiated | Init)),
                 _ => expect(m.mode != Terminated),
             };
             (unsafe { fmi2SetReal(c, &vr, 1, &value) }, want, "setReal")
