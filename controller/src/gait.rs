@@ -514,6 +514,17 @@ mod tests {
     }
 
     #[test]
+    fn the_slope_is_the_foothold_line_clamped_to_max_slope() {
+        let g = gait(0.3);
+        let p = |x: f64, z: f64| Vector2::new(x, z);
+        assert_eq!(g.slope(p(0.1, 0.0), p(0.0, 0.0)), 0.0);
+        // Down a 10° ramp; a 5 cm stair over a 7 cm step (35°) reads as the 21° maximum.
+        let ramp = g.slope(p(0.1, -0.1 * 10f64.to_radians().tan()), p(0.0, 0.0));
+        assert!((ramp + 10f64.to_radians()).abs() < 1e-12);
+        assert_eq!(g.slope(p(0.07, 0.05), p(0.0, 0.0)), 21f64.to_radians());
+    }
+
+    #[test]
     fn a_fall_is_a_fault_and_stays_one() {
         let mut g = gait(0.3);
         assert!(g.update(0.0, [true, true], &terms(0.0)).is_some());
