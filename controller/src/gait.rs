@@ -22,7 +22,8 @@
 //!   (Eq. 5); Eq. 7 aims at `X_d^{n+1}` with a speed at most [`GaitParams::max_speed_change`]
 //!   from the measured one and the desired height, warm-started from the last `u`; the line
 //!   through the old and the new foothold gives the ground slope that tilts the whole-body
-//!   controller's friction cones (clamped to [`GaitParams::max_slope`]).
+//!   controller's friction cones (clamped to [`GaitParams::max_slope`]; a drop of more than
+//!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
@@ -72,6 +73,10 @@ pub struct GaitParams {
     /// slope is estimated from the line through the last two footholds, so a stair (5 cm over
     /// a 7 cm step) reads as steeper than it is.
     pub max_slope: f64,
+    /// A foothold more than this below the last one (m) is taken to stand on the steepest
+    /// down-slope, [`GaitParams::max_slope`]: the first foot on a ramp down lies only a few mm
+    /// lower, yet it is where a braking foot slides.
+    pub drop_for_max_slope: f64,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -93,6 +98,7 @@ impl Default for GaitParams {
             late_com_speed: 0.7,
             swing_clearance: 0.07,
             max_slope: 21f64.to_radians(),
+            drop_for_max_slope: 0.01,
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -390,10 +396,14 @@ impl Gait {
     }
 
     /// The ground slope under a step from `old` to `foot` (world positions), clamped to
-    /// [`GaitParams::max_slope`]: the terrain is unknown (§4.1), the footholds are what the
-    /// robot has felt of it.
+    /// [`GaitParams::max_slope`], and that maximum down-slope after a drop of more than
+    /// [`GaitParams::drop_for_max_slope`]: the terrain is unknown (§4.1), the footholds are
+    /// what the robot has felt of it.
     fn slope(&self, foot: Vector2<f64>, old: Vector2<f64>) -> f64 {
         let max = self.params.max_slope;
+        if foot.y - old.y < -self.params.drop_for_max_slope {
+            return -max;
+        }
         (foot.y - old.y).atan2(foot.x - old.x).clamp(-max, max)
     }
 
@@ -518,10 +528,14 @@ mod tests {
         let g = gait(0.3);
         let p = |x: f64, z: f64| Vector2::new(x, z);
         assert_eq!(g.slope(p(0.1, 0.0), p(0.0, 0.0)), 0.0);
-        // Down a 10° ramp; a 5 cm stair over a 7 cm step (35°) reads as the 21° maximum.
-        let ramp = g.slope(p(0.1, -0.1 * 10f64.to_radians().tan()), p(0.0, 0.0));
-        assert!((ramp + 10f64.to_radians()).abs() < 1e-12);
+        // Up a 4° ramp; a 5 cm stair over a 7 cm step (35°) reads as the 21° maximum.
+        let ramp = g.slope(p(0.1, 0.1 * 4f64.to_radians().tan()), p(0.0, 0.0));
+        assert!((ramp - 4f64.to_radians()).abs() < 1e-12);
         assert_eq!(g.slope(p(0.07, 0.05), p(0.0, 0.0)), 21f64.to_radians());
+        // Down: 5 mm lower is its own slope, more than 1 cm lower the steepest.
+        let gentle = g.slope(p(0.1, -0.005), p(0.0, 0.0));
+        assert!((gentle + 0.05f64.atan()).abs() < 1e-12);
+        assert_eq!(g.slope(p(0.1, -0.011), p(0.0, 0.0)), -21f64.to_radians());
     }
 
     #[test]

@@ -73,7 +73,7 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.35 m (mean 0.279 m/s) with a max \
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.52 m (mean 0.289 m/s) with a max \
             touchdown speed error of 0.448 m/s"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
@@ -109,8 +109,8 @@ fn pushes_in_single_support() {
 }
 
 #[test]
-#[ignore = "measured: seeds 2 and 3 walk 20 s, seed 1 falls on the ramp down at 9.4 s; \
-            19 of seeds 0-63 walk the 20 s"]
+#[ignore = "measured: seeds 1 and 2 walk 20 s, seed 3 falls on the undulating ground at \
+            18.0 s; 26 of seeds 1-64 walk the 20 s"]
 fn course_with_noise() {
     for seed in [1, 2, 3] {
         assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));

@@ -37,8 +37,8 @@ def test_flat_20_s_no_fall():
 
 @pytest.mark.xfail(
     reason="issue 5: in this plain mj_step loop the robot falls on the undulating ground at "
-    "14.6 s, x = 3.96 m; `slipwalk walk --scene course` walks the 20 s, but the course is "
-    "walked in only about a third of runs perturbed by sensor noise",
+    "15.4 s, x = 4.03 m; `slipwalk walk --scene course` walks the 20 s, but the course is "
+    "walked in only about 40 % of runs perturbed by sensor noise",
     strict=True,
 )
 def test_course_20_s_no_fall():
