@@ -60,7 +60,6 @@ pub struct Estimator {
     rates: [f64; 5],
     /// The raw gyro of the last tick, for ω̇.
     last_gyro: f64,
-    last_hip: Vector2<f64>,
     /// Single support (the gait's stance foot is the anchor); false in double support.
     single_support: bool,
     started: bool,
@@ -86,7 +85,6 @@ impl Estimator {
             velocity: Vector2::zeros(),
             rates: [0.0; 5],
             last_gyro: 0.0,
-            last_hip: Vector2::zeros(),
             single_support: false,
             started: false,
             terms: ModelTerms::default(),
@@ -180,14 +178,14 @@ impl Estimator {
         // anchor follows the foot. (In double support the controller may unload the anchor
         // foot while the other carries the robot.)
         let hip = if self.single_support && !s.contact[self.stance.index()] {
-            let hip = self.last_hip + self.velocity * dt;
+            let last = Vector2::new(self.estimate.q[dof::X], self.estimate.q[dof::Z]);
+            let hip = last + self.velocity * dt;
             self.anchor = hip + foot.position;
             hip
         } else {
             self.velocity += (kinematic_velocity - self.velocity) * blend;
             hip
         };
-        self.last_hip = hip;
         q[dof::X] = hip.x;
         q[dof::Z] = hip.y;
         qd[dof::X] = self.velocity.x;

@@ -153,7 +153,10 @@ pub fn from_bytes(bytes: &[u8]) -> Result<SavedState, FmuError> {
     let n = r.u64()? as usize;
     // Each tick's record is 105 bytes, each speed change's 24, after the 8 of their count:
     // refuse lengths the buffer cannot hold before allocating.
-    if n.checked_mul(105).is_none_or(|b| b + 8 > r.0.len()) {
+    if n.checked_mul(105)
+        .and_then(|b| b.checked_add(8))
+        .is_none_or(|b| b > r.0.len())
+    {
         return Err(FmuError::BadState(format!(
             "{n} ticks do not fit the buffer"
         )));
