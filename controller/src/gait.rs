@@ -77,6 +77,11 @@ pub struct GaitParams {
     /// down-slope, [`GaitParams::max_slope`]: the first foot on a ramp down lies only a few mm
     /// lower, yet it is where a braking foot slides.
     pub drop_for_max_slope: f64,
+    /// Fraction of Eq. 7's correction `u* − u` applied at a touchdown (1 applies `u*`): the
+    /// return map leaves out the swing leg's reaction and the pendulum the WBC lets the CoM
+    /// follow, so the full correction overshoots and one converged solve can jolt a steady gait
+    /// (flat ground: touchdown speeds 0.30 → 0.37 m/s after one).
+    pub spring_relaxation: f64,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -99,6 +104,7 @@ impl Default for GaitParams {
             swing_clearance: 0.07,
             max_slope: 21f64.to_radians(),
             drop_for_max_slope: 0.01,
+            spring_relaxation: 0.2,
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -346,12 +352,13 @@ impl Gait {
         let started = Instant::now();
         let result = self.optimizer.optimize(&x, &context, &desired, &self.u);
         let solve_us = started.elapsed().as_secs_f64() * 1e6;
-        self.u = result.u_or(&self.u);
+        let relax = self.params.spring_relaxation;
+        self.u += (result.u_or(&self.u) - self.u) * relax;
         // The swing lands when the return map says the step under `u` ends, so the robot's
         // step and the map's agree (Eq. 6's virtual touchdown).
         let predicted = match result.converged() {
-            Some(best) => Ok(best.prediction),
-            None => return_map(&self.slip, &x, &context, &self.u, &desired).map(|(p, _)| p),
+            Some(best) if relax == 1.0 => Ok(best.prediction),
+            _ => return_map(&self.slip, &x, &context, &self.u, &desired).map(|(p, _)| p),
         };
         if let Ok(prediction) = predicted {
             self.duration = prediction.duration;

@@ -73,8 +73,8 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.52 m (mean 0.289 m/s) with a max \
-            touchdown speed error of 0.448 m/s"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.30 m (mean 0.277 m/s) with a max \
+            touchdown speed error of 0.203 m/s"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -108,9 +108,8 @@ fn pushes_in_single_support() {
     }
 }
 
+/// Seeds 1–3 of criterion 4; over seeds 1–256, 161 walk the 20 s (README, "Walking").
 #[test]
-#[ignore = "measured: seeds 1 and 2 walk 20 s, seed 3 falls on the undulating ground at \
-            18.0 s; 26 of seeds 1-64 walk the 20 s"]
 fn course_with_noise() {
     for seed in [1, 2, 3] {
         assert_walked(&walk("course", 0.3, |o| o.noise = Some(seed)));

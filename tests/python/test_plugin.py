@@ -17,32 +17,26 @@ def start(m):
 
 
 def test_plugin_is_registered():
-    assert mujoco.mjp_getPlugin("slipwalk.walker") is not None if hasattr(mujoco, "mjp_getPlugin") else True
     m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
     assert m.nplugin == 1 and (m.actuator_plugin >= 0).sum() == 4
 
 
-def walk_20_s(scene: str) -> None:
+def walk_20_s(scene: str, min_x: float) -> None:
     m = mujoco.MjModel.from_xml_path(str(MODELS / scene))
     d = start(m)
     while d.time < 20.0:
         mujoco.mj_step(m, d)
         assert d.qpos[1] > 0.3, f"fell at t = {d.time:.3f} s, x = {d.qpos[0]:.3f} m"
-    assert d.qpos[0] > 3.0
+    assert d.qpos[0] > min_x, f"ended at x = {d.qpos[0]:.3f} m"
 
 
 def test_flat_20_s_no_fall():
-    walk_20_s("scenes/flat.xml")
+    walk_20_s("scenes/flat.xml", 5.0)
 
 
-@pytest.mark.xfail(
-    reason="issue 5: in this plain mj_step loop the robot falls on the undulating ground at "
-    "15.4 s, x = 4.03 m; `slipwalk walk --scene course` walks the 20 s, but the course is "
-    "walked in only about 40 % of runs perturbed by sensor noise",
-    strict=True,
-)
 def test_course_20_s_no_fall():
-    walk_20_s("scenes/course.xml")
+    # Past the undulating ground into the rough one, as sim/tests/walk_acceptance.rs asks.
+    walk_20_s("scenes/course.xml", 5.0)
 
 
 def plugin_scene(config: str) -> str:
