@@ -83,11 +83,14 @@ impl Config {
         // walks flat ground in MuJoCo but rings: touchdown speeds 0.17…0.60 m/s for 25 steps
         // before settling (max error 0.30 m/s after the start-up steps). The CoM's horizontal
         // motion is left to the pendulum in single support (see `wbc`), whose neutral foot
-        // placement lies further ahead than K_vx = 0.12 s·v; [0.2, 0.05, 0.04] gives max error
-        // 0.06 m/s and settles within 6 steps (`slipwalk walk --scene flat`).
+        // placement lies near K_vx = 0.18 s·v (the robot's mean speed equals the desired one
+        // with the position error near 0). [0.18, 0.095, 0.04] with the start-up of
+        // `GaitParams::launch_handover` gives max error 0.012 m/s on flat ground (with noise
+        // seeds 1–4 ≤ 0.033; K_px 0.09–0.1 all stay ≤ 0.03 without noise); [0.2, 0.05, 0.04],
+        // with the position error carrying a −0.7 m offset, settled 4× slower (0.078 m/s).
         slip.foot = FootPlacementGains {
-            k_v: 0.2,
-            k_p: 0.05,
+            k_v: 0.18,
+            k_p: 0.095,
             k_i: 0.04,
         };
         Self {

@@ -6,7 +6,7 @@
 //! - **Standing**: both feet in stance, the CoM held where it is.
 //! - **Launch**: still in double support, the CoM accelerates forward at
 //!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front (right) foot
-//!   is where Eq. 5 would have placed it (K_vx·v ahead of the CoM), that is the first
+//!   is [`GaitParams::launch_handover`]·K_vx·v ahead of the CoM, that is the first
 //!   "touchdown": the right foot becomes the stance foot and the left leg starts its swing.
 //! - **Step**: single support on the stance foot; the CoM follows the SLIP reference of the
 //!   current spring `u` ([`ComReference`]); the swing foot follows [`SwingFoot`] to Eq. 5's
@@ -46,10 +46,14 @@ pub struct GaitParams {
     pub stand_time: f64,
     /// CoM acceleration of the start-up push, m/s².
     pub launch_accel: f64,
-    /// CoM speed of the start-up push, m/s: the push accelerates to it, holds it, and hands
-    /// over to the first SLIP step when the front (right) foot is where Eq. 5 would have put
-    /// it, K_vx·v ahead of the CoM, so the first stance starts like a steady one.
+    /// CoM speed of the start-up push, m/s: the push accelerates toward it until the handover.
     pub launch_speed: f64,
+    /// The push hands over to the first SLIP step when the front (right) foot is this fraction
+    /// of K_vx·v ahead of the CoM. K_vx·v ≈ v/ω is the capture point (ω = √(g/h) ≈ 5/s): a
+    /// CoM handed over there stops above the foot; at 0.45 of it the first step goes on at
+    /// 0.19 m/s instead of slowing to 0.10 (flat, 0.3 m/s: the 4th touchdown at 0.30 m/s, was
+    /// 0.22).
+    pub launch_handover: f64,
     /// Change of the commanded speed per step, m/s: from the start-up push's speed to the
     /// desired one (§4.1: "accelerated to 0.3 m/s in three steps").
     pub speed_ramp: f64,
@@ -95,7 +99,8 @@ impl Default for GaitParams {
             stand_time: 0.5,
             launch_accel: 1.0,
             launch_speed: 0.2,
-            speed_ramp: 0.05,
+            launch_handover: 0.45,
+            speed_ramp: 0.1,
             max_speed_change: 0.05,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
@@ -289,7 +294,8 @@ impl Gait {
                 self.launch_velocity += accel * dt;
                 self.hold.x += self.launch_velocity * dt;
                 let behind = terms.foot(Foot::Right).position.x - terms.com.position.x;
-                if behind <= self.slip.foot.k_v * terms.com.velocity.x {
+                let handover = self.params.launch_handover * self.slip.foot.k_v;
+                if behind <= handover * terms.com.velocity.x {
                     self.begin_step(Foot::Right, terms);
                     return Some(self.step_command(terms));
                 }

@@ -53,8 +53,6 @@ fn flat_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured 0.078 m/s: the 4th touchdown is at 0.222 m/s (start-up), steady ones at \
-            0.305-0.312 m/s"]
 fn flat_at_0_3() {
     let run = walk("flat", 0.3, |_| {});
     assert_walked(&run);
@@ -73,8 +71,8 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.30 m (mean 0.277 m/s) with a max \
-            touchdown speed error of 0.203 m/s"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.49 m (mean 0.284 m/s) with a max \
+            touchdown speed error of 0.759 m/s (a lurch down the stairs at x = 1.0 m)"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
