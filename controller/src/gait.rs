@@ -46,7 +46,8 @@ pub struct GaitParams {
     pub stand_time: f64,
     /// CoM acceleration of the start-up push, m/s².
     pub launch_accel: f64,
-    /// CoM speed of the start-up push, m/s: the push accelerates toward it until the handover.
+    /// CoM speed of the start-up push, m/s (the desired speed if that is lower): the push
+    /// accelerates toward it until the handover.
     pub launch_speed: f64,
     /// The push hands over to the first SLIP step when the front (right) foot is this fraction
     /// of K_vx·v ahead of the CoM. K_vx·v ≈ v/ω is the capture point (ω = √(g/h) ≈ 5/s): a
@@ -286,7 +287,7 @@ impl Gait {
                 ))
             }
             Phase::Launch => {
-                let accel = if self.launch_velocity < self.params.launch_speed {
+                let accel = if self.launch_velocity < self.params.launch_speed.min(self.speed) {
                     self.params.launch_accel
                 } else {
                     0.0
