@@ -105,7 +105,7 @@ impl Default for GaitParams {
             max_speed_change: 0.05,
             min_swing_fraction: 0.5,
             contact_debounce: 2,
-            late_foot_speed: 1.0,
+            late_foot_speed: 1.3,
             late_com_speed: 0.7,
             swing_clearance: 0.07,
             max_slope: 21f64.to_radians(),

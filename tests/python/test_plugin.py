@@ -34,13 +34,6 @@ def test_flat_20_s_no_fall():
     walk_20_s("scenes/flat.xml", 5.0)
 
 
-@pytest.mark.xfail(
-    reason="issue 5: in this plain mj_step loop (sensors one physics step older than in "
-    "`slipwalk walk`) the robot falls at 11.4 s, x = 3.16 m, on the flat after the ramp down; "
-    "`slipwalk walk --scene course` walks the 20 s, and this loop with the plugin's noise "
-    "seeds 1-40 walks 28 of them: the outcome of one run is chaotic",
-    strict=True,
-)
 def test_course_20_s_no_fall():
     # Past the undulating ground into the rough one, as sim/tests/walk_acceptance.rs asks.
     walk_20_s("scenes/course.xml", 5.0)
