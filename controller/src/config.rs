@@ -85,9 +85,10 @@ impl Config {
         // motion is left to the pendulum in single support (see `wbc`), whose neutral foot
         // placement lies near K_vx = 0.18 s·v (the robot's mean speed equals the desired one
         // with the position error near 0). [0.18, 0.095, 0.04] with the start-up of
-        // `GaitParams::launch_handover` gives max error 0.012 m/s on flat ground (with noise
-        // seeds 1–4 ≤ 0.033; K_px 0.09–0.1 all stay ≤ 0.03 without noise); [0.2, 0.05, 0.04],
-        // with the position error carrying a −0.7 m offset, settled 4× slower (0.078 m/s).
+        // `GaitParams::launch_handover` gives max error 0.016 m/s on flat ground (with noise
+        // seeds 1–4 ≤ 0.029; with the late foot at 1.0 m/s K_px 0.09–0.1 all stayed ≤ 0.03);
+        // [0.2, 0.05, 0.04], with the position error carrying a −0.7 m offset, settled 4×
+        // slower (0.078 m/s).
         slip.foot = FootPlacementGains {
             k_v: 0.18,
             k_p: 0.095,

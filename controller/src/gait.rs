@@ -52,7 +52,7 @@ pub struct GaitParams {
     /// The push hands over to the first SLIP step when the front (right) foot is this fraction
     /// of K_vx·v ahead of the CoM. K_vx·v ≈ v/ω is the capture point (ω = √(g/h) ≈ 5/s): a
     /// CoM handed over there stops above the foot; at 0.45 of it the first step goes on at
-    /// 0.19 m/s instead of slowing to 0.10 (flat, 0.3 m/s: the 4th touchdown at 0.30 m/s, was
+    /// 0.19 m/s instead of slowing to 0.10 (flat, 0.3 m/s: the 4th touchdown at 0.28 m/s, was
     /// 0.22).
     pub launch_handover: f64,
     /// Change of the commanded speed per step, m/s: from the start-up push's speed to the
