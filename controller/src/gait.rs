@@ -497,17 +497,28 @@ mod tests {
     use crate::model::{RobotModel, Vector7};
     use crate::params::RobotParams;
 
-    /// The model at models/biped.xml's `walk_start` pose, pitched by `pitch`.
-    fn terms(pitch: f64) -> ModelTerms {
+    /// The model at models/biped.xml's `walk_start` pose, pitched by `pitch`, the body
+    /// translating forward at `vx`.
+    fn moving(pitch: f64, vx: f64) -> ModelTerms {
         let model = RobotModel::new(&RobotParams::table2()).unwrap();
         let q = Vector7::from([0.0, 0.46, pitch, -0.512, 0.765, -0.253, 0.765]);
-        model.terms(&q, &Vector7::zeros()).unwrap()
+        let mut qd = Vector7::zeros();
+        qd[crate::model::dof::X] = vx;
+        model.terms(&q, &qd).unwrap()
+    }
+
+    fn terms(pitch: f64) -> ModelTerms {
+        moving(pitch, 0.0)
+    }
+
+    fn gait_with(params: GaitParams, speed: f64) -> Gait {
+        let mut slip = SlipParams::walking_robot();
+        slip.mass = RobotParams::table2().total_mass();
+        Gait::new(params, slip, speed)
     }
 
     fn gait(speed: f64) -> Gait {
-        let mut slip = SlipParams::walking_robot();
-        slip.mass = RobotParams::table2().total_mass();
-        Gait::new(GaitParams::default(), slip, speed)
+        gait_with(GaitParams::default(), speed)
     }
 
     #[test]
@@ -535,6 +546,30 @@ mod tests {
         assert_eq!(g.phase(), Phase::Launch);
         let cmd = last.unwrap();
         assert!(cmd.com.velocity.x > 0.0 && cmd.com.position.x > t.com.position.x);
+    }
+
+    #[test]
+    fn the_launch_hands_over_at_its_fraction_of_the_capture_distance() {
+        let stand = GaitParams::default().stand_time;
+        // A CoM speed at which the front foot is 0.7·K_vx·v ahead: past the handover at
+        // K_vx·v, short of the one at 0.45·K_vx·v.
+        let still = terms(0.0);
+        let ahead = still.foot(Foot::Right).position.x - still.com.position.x;
+        let k_v = SlipParams::walking_robot().foot.k_v;
+        let v = ahead / (0.7 * k_v);
+        for (handover, steps) in [(1.0, true), (0.45, false)] {
+            let params = GaitParams {
+                launch_handover: handover,
+                ..GaitParams::default()
+            };
+            let mut g = gait_with(params, 0.3);
+            for k in 0..=((stand + 0.01) / 0.002) as u32 {
+                g.update(0.002 * f64::from(k), [true, true], &still);
+            }
+            assert_eq!(g.phase(), Phase::Launch);
+            g.update(stand + 0.02, [true, true], &moving(0.0, v));
+            assert_eq!(g.phase() == Phase::Step(Foot::Right), steps, "{handover}");
+        }
     }
 
     #[test]
