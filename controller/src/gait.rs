@@ -361,12 +361,9 @@ impl Gait {
         let solve_us = started.elapsed().as_secs_f64() * 1e6;
         let relax = self.params.spring_relaxation;
         self.u += (result.u_or(&self.u) - self.u) * relax;
-        // The swing lands when the return map says the step under `u` ends, so the robot's
-        // step and the map's agree (Eq. 6's virtual touchdown).
-        let predicted = match result.converged() {
-            Some(best) if relax == 1.0 => Ok(best.prediction),
-            _ => return_map(&self.slip, &x, &context, &self.u, &desired).map(|(p, _)| p),
-        };
+        // The swing lands when the return map says the step under the applied `u` ends, so the
+        // robot's step and the map's agree (Eq. 6's virtual touchdown).
+        let predicted = return_map(&self.slip, &x, &context, &self.u, &desired).map(|(p, _)| p);
         if let Ok(prediction) = predicted {
             self.duration = prediction.duration;
         }
