@@ -398,6 +398,9 @@ where
     };
     let timestep = model.opt().timestep;
     let substeps = steps_per_tick(timestep)?;
+    // mj_step2 integrates with Euler whatever the scene's integrator; only Euler and the
+    // implicit integrators step there as in mj_step.
+    let resume = model.opt().integrator != MjtIntegrator::mjINT_RK4 as i32;
     let sensors = SensorMap::new(&model)?;
     let truth = GroundTruth::new(&model)?;
     let start_pose = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "walk_start")?;
@@ -474,11 +477,11 @@ where
                 .map_err(WalkError::Video)?;
         }
         if reason.is_none() {
-            for _ in 0..substeps {
+            for i in 0..substeps {
                 data.xfrc_applied_mut()[torso][0] =
                     push::force(&options.pushes, data.time(), timestep);
                 record.push_force += data.xfrc_applied()[torso][0] / substeps as f64;
-                data.step();
+                physics_step(&mut data, i == 0 && resume);
             }
         }
         ticks.push(record);
@@ -523,6 +526,17 @@ where
         steps,
         video,
     })
+}
+
+/// One physics step. `after_forward`: the tick's `mj_forward` already computed the position
+/// and velocity stages at this state, so `mj_step2` (actuation, acceleration, constraint,
+/// integration) gives the same step as `mj_step` without computing them twice.
+fn physics_step(data: &mut MjData<&MjModel>, after_forward: bool) {
+    if after_forward {
+        data.step2();
+    } else {
+        data.step();
+    }
 }
 
 fn step_record(
