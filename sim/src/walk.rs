@@ -576,3 +576,37 @@ fn progress_bar(options: &WalkOptions, n_ticks: usize) -> ProgressBar {
     bar.set_message(options.scene.name.clone());
     bar
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `mj_forward` then `mj_step2` steps exactly as `mj_step` does, on the course's stairs
+    /// under motor torques (contacts made and broken), so the runner's shortcut changes nothing.
+    #[test]
+    fn forward_then_step2_is_mj_step() {
+        let scene = crate::scene::resolve("course").unwrap();
+        let model = load_model(&scene.path, Driver::InProcess).unwrap();
+        let key = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "walk_start").unwrap();
+        let mut shortcut = model.make_data();
+        let mut reference = model.make_data();
+        for data in [&mut shortcut, &mut reference] {
+            data.reset_keyframe(key).unwrap();
+            data.qvel_mut()[0] = 0.8;
+        }
+        let mut contacts = 0;
+        for k in 0..2000 {
+            let torque = 3.0 * (k as f64 * 0.01).sin();
+            for data in [&mut shortcut, &mut reference] {
+                data.ctrl_mut()[..4].copy_from_slice(&[torque, -torque, -torque, torque]);
+            }
+            shortcut.forward();
+            physics_step(&mut shortcut, true);
+            physics_step(&mut reference, false);
+            assert_eq!(shortcut.qpos(), reference.qpos(), "step {k}");
+            assert_eq!(shortcut.qvel(), reference.qvel(), "step {k}");
+            contacts += reference.contact().len();
+        }
+        assert!(contacts > 0, "the robot never touched the ground");
+    }
+}
