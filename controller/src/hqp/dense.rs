@@ -6,7 +6,9 @@ use nalgebra::{DMatrix, DVector};
 
 /// `out[..rows, ..cols] = a[..rows, ..inner] · b[..inner, ..cols]` as column axpys (no
 /// allocation, unlike nalgebra's `gemm` on dynamic views, which packs through
-/// matrixmultiply at these sizes).
+/// matrixmultiply at these sizes). Zero columns of `a` (a task's or an inequality's columns of
+/// the variables it does not involve) and zero entries of `b` are skipped; every entry still
+/// sums its terms in the order of `inner`, so the result is the same as without the skips.
 pub(crate) fn matmul(
     out: &mut DMatrix<f64>,
     a: &DMatrix<f64>,
@@ -18,12 +20,17 @@ pub(crate) fn matmul(
     let (lo, la, lb) = (out.nrows(), a.nrows(), b.nrows());
     let (o, a, b) = (out.as_mut_slice(), a.as_slice(), b.as_slice());
     for j in 0..cols {
-        let oc = &mut o[j * lo..j * lo + rows];
-        oc.fill(0.0);
-        for t in 0..inner {
+        o[j * lo..j * lo + rows].fill(0.0);
+    }
+    for t in 0..inner {
+        let at = &a[t * la..t * la + rows];
+        if at.iter().all(|&v| v == 0.0) {
+            continue;
+        }
+        for j in 0..cols {
             let f = b[t + j * lb];
             if f != 0.0 {
-                for (oi, ai) in oc.iter_mut().zip(&a[t * la..t * la + rows]) {
+                for (oi, ai) in o[j * lo..j * lo + rows].iter_mut().zip(at) {
                     *oi += f * ai;
                 }
             }
