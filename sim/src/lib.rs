@@ -9,6 +9,7 @@ pub mod ground_truth;
 pub mod margins;
 pub mod measurement;
 pub mod name_binding;
+pub mod physics_step;
 pub mod plot;
 pub mod plugin_actuators;
 pub mod plugin_library;

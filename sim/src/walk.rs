@@ -22,6 +22,7 @@ use crate::actuator_map::ActuatorMap;
 use crate::fall::{FallDetector, FallReason};
 use crate::ground_truth::{GroundTruth, TrueState};
 use crate::name_binding::{self, BindError};
+use crate::physics_step::PhysicsStep;
 use crate::plugin_actuators::{self, PluginActuators};
 use crate::plugin_library;
 use crate::push::{self, Push};
@@ -398,9 +399,7 @@ where
     };
     let timestep = model.opt().timestep;
     let substeps = steps_per_tick(timestep)?;
-    // mj_step2 integrates with Euler whatever the scene's integrator; only Euler and the
-    // implicit integrators step there as in mj_step.
-    let resume = model.opt().integrator != MjtIntegrator::mjINT_RK4 as i32;
+    let physics = PhysicsStep::new(&model);
     let sensors = SensorMap::new(&model)?;
     let truth = GroundTruth::new(&model)?;
     let start_pose = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "walk_start")?;
@@ -481,7 +480,7 @@ where
                 data.xfrc_applied_mut()[torso][0] =
                     push::force(&options.pushes, data.time(), timestep);
                 record.push_force += data.xfrc_applied()[torso][0] / substeps as f64;
-                physics_step(&mut data, i == 0 && resume);
+                physics.step(&mut data, i == 0);
             }
         }
         ticks.push(record);
@@ -528,17 +527,6 @@ where
     })
 }
 
-/// One physics step. `after_forward`: the tick's `mj_forward` already computed the position
-/// and velocity stages at this state, so `mj_step2` (actuation, acceleration, constraint,
-/// integration) gives the same step as `mj_step` without computing them twice.
-fn physics_step(data: &mut MjData<&MjModel>, after_forward: bool) {
-    if after_forward {
-        data.step2();
-    } else {
-        data.step();
-    }
-}
-
 fn step_record(
     previous: &[StepRecord],
     time: f64,
@@ -575,38 +563,4 @@ fn progress_bar(options: &WalkOptions, n_ticks: usize) -> ProgressBar {
     }
     bar.set_message(options.scene.name.clone());
     bar
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// `mj_forward` then `mj_step2` steps exactly as `mj_step` does, on the course's stairs
-    /// under motor torques (contacts made and broken), so the runner's shortcut changes nothing.
-    #[test]
-    fn forward_then_step2_is_mj_step() {
-        let scene = crate::scene::resolve("course").unwrap();
-        let model = load_model(&scene.path, Driver::InProcess).unwrap();
-        let key = name_binding::id(&model, MjtObjBase::mjOBJ_KEY, "walk_start").unwrap();
-        let mut shortcut = model.make_data();
-        let mut reference = model.make_data();
-        for data in [&mut shortcut, &mut reference] {
-            data.reset_keyframe(key).unwrap();
-            data.qvel_mut()[0] = 0.8;
-        }
-        let mut contacts = 0;
-        for k in 0..2000 {
-            let torque = 3.0 * (k as f64 * 0.01).sin();
-            for data in [&mut shortcut, &mut reference] {
-                data.ctrl_mut()[..4].copy_from_slice(&[torque, -torque, -torque, torque]);
-            }
-            shortcut.forward();
-            physics_step(&mut shortcut, true);
-            physics_step(&mut reference, false);
-            assert_eq!(shortcut.qpos(), reference.qpos(), "step {k}");
-            assert_eq!(shortcut.qvel(), reference.qvel(), "step {k}");
-            contacts += reference.contact().len();
-        }
-        assert!(contacts > 0, "the robot never touched the ground");
-    }
 }
