@@ -28,7 +28,8 @@
 
   Physics: timestep 0.5 ms (the controller runs at 2 ms, paper §1; MuJoCo steps 4× per tick),
   Euler integrator, no joint armature, damping or friction loss (so qfrc_bias is exactly the
-  rigid-body bias h(q, q̇) of Eq. 12 and mj_fullM exactly D(q)). Actuators are plain torque
+  rigid-body bias h(q, q̇) of Eq. 12 and mj_fullM exactly D(q)); constraint island discovery
+  off (one robot is one island: a step 5.6 -> 5.3 µs on the course, the same trajectories). Actuators are plain torque
   motors, gear 1, limited to ±100 N·m (§4.1). Feet: spheres of radius 1 cm, friction 0.7
   (§4.1), priority 1 so that their friction wins over the terrain's, contact solref 0.002 s
   (stiffer than MuJoCo's 0.02 s default: a stance foot sinks and slides less under the
@@ -46,7 +47,9 @@
 -->
 <mujoco model="slipwalk_biped">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler"/>
+  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler">
+    <flag island="disable"/>
+  </option>
 
   <default>
     <joint armature="0" damping="0" frictionloss="0"/>

@@ -15,11 +15,13 @@
     torque    ±2500 N·m: the 100 N·m of §4.1 × mass ratio × leg-length ratio (τ ~ m g L,
               13.34 × 1.88 = 25.1), so that the large robot has the same torque margin;
     feet      spheres of radius 2 cm (touch sites 3 cm), friction 0.7.
-  Physics timestep 0.5 ms, as for the small robot.
+  Physics timestep 0.5 ms and island discovery off, as for the small robot.
 -->
 <mujoco model="slipwalk_biped_large">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
-  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler"/>
+  <option timestep="0.0005" gravity="0 0 -9.81" integrator="Euler">
+    <flag island="disable"/>
+  </option>
 
   <default>
     <joint armature="0" damping="0" frictionloss="0"/>
