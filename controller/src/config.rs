@@ -89,16 +89,10 @@ impl Config {
         // seeds 1–4 ≤ 0.029; with the late foot at 1.0 m/s K_px 0.09–0.1 all stayed ≤ 0.03);
         // [0.2, 0.05, 0.04], with the position error carrying a −0.7 m offset, settled 4×
         // slower (0.078 m/s).
-        let kn = |n: &str, d: f64| {
-            std::env::var(n)
-                .ok()
-                .and_then(|v| v.parse().ok())
-                .unwrap_or(d)
-        };
         slip.foot = FootPlacementGains {
-            k_v: kn("KV", 0.18),
-            k_p: kn("KP", 0.095),
-            k_i: kn("KI", 0.04),
+            k_v: 0.18,
+            k_p: 0.095,
+            k_i: 0.04,
         };
         Self {
             robot,
