@@ -83,7 +83,12 @@ impl Controller {
         })?;
         Ok(Self {
             estimator: Estimator::new(config.estimator, model, Foot::Right),
-            gait: Gait::new(config.gait, config.slip, config.speed),
+            gait: Gait::new(
+                config.gait,
+                config.slip,
+                config.robot.leg_length(),
+                config.speed,
+            ),
             wbc,
             config,
         })

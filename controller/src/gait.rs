@@ -24,10 +24,15 @@
 //!   through the old and the new foothold gives the ground slope that tilts the whole-body
 //!   controller's friction cones (clamped to [`GaitParams::max_slope`]; a drop of more than
 //!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope).
+//! - **Recovery step**: a swing whose CoM velocity is more than
+//!   [`RecoveryParams::speed_error`] off the desired one (a push) lands within the leg's
+//!   reach of where the hip will be at the landing time, the CoM reference coming down as far
+//!   as that foothold needs ([`crate::recovery_step`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
 use crate::params::SlipParams;
+use crate::recovery_step::{Reach, RecoveryParams};
 use crate::slip::foot_placement::FootPlacement;
 use crate::slip::return_map;
 use crate::slip::{
@@ -87,6 +92,8 @@ pub struct GaitParams {
     /// follow, so the full correction overshoots and one converged solve can jolt a steady gait
     /// (flat ground: touchdown speeds 0.30 → 0.37 m/s after one).
     pub spring_relaxation: f64,
+    /// Recovery steps after a push.
+    pub recovery: RecoveryParams,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -111,6 +118,7 @@ impl Default for GaitParams {
             max_slope: 21f64.to_radians(),
             drop_for_max_slope: 0.01,
             spring_relaxation: 0.2,
+            recovery: RecoveryParams::default(),
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -156,6 +164,10 @@ struct Step {
     /// Where the CoM height reference of a late touchdown starts its descent (time, height).
     late_height: Option<(f64, f64)>,
     contact_ticks: u32,
+    /// The swing became a recovery step (it stays one until its touchdown).
+    recovering: bool,
+    /// How far a recovery step has brought the CoM reference down, m.
+    lowering: f64,
     /// Ground slope estimated from the last two footholds, rad.
     slope: f64,
 }
@@ -165,6 +177,8 @@ struct Step {
 pub struct Gait {
     params: GaitParams,
     slip: SlipParams,
+    leg_length: f64,
+    reach: Reach,
     optimizer: StiffnessOptimizer,
     speed: f64,
     phase: Phase,
@@ -184,11 +198,14 @@ pub struct Gait {
 }
 
 impl Gait {
-    /// A gait walking at `speed` (m/s; 0 stands still).
-    pub fn new(params: GaitParams, slip: SlipParams, speed: f64) -> Self {
+    /// A gait walking at `speed` (m/s; 0 stands still) on legs of `leg_length` (m, hip to
+    /// foot centre when straight).
+    pub fn new(params: GaitParams, slip: SlipParams, leg_length: f64, speed: f64) -> Self {
         Self {
             params,
             slip,
+            leg_length,
+            reach: Reach::new(&params.recovery, leg_length),
             optimizer: StiffnessOptimizer::new(slip, StiffnessSettings::default()),
             speed,
             phase: Phase::Standing,
@@ -213,7 +230,7 @@ impl Gait {
 
     /// Back to standing, with the initial spring.
     pub fn reset(&mut self) {
-        *self = Self::new(self.params, self.slip, self.speed);
+        *self = Self::new(self.params, self.slip, self.leg_length, self.speed);
     }
 
     pub fn phase(&self) -> Phase {
@@ -402,6 +419,8 @@ impl Gait {
             landing_x: None,
             late_height: None,
             contact_ticks: 0,
+            recovering: false,
+            lowering: 0.0,
             slope: self.slope(foot, old),
         });
     }
@@ -427,19 +446,6 @@ impl Gait {
             velocity: s.velocity,
             acceleration: s.acceleration,
         };
-        // A late touchdown (§2.4): the SLIP goes on with the current spring, but its CoM runs
-        // ahead of the robot's (whose CoM x is not tracked in single support, see `wbc`), its
-        // leg lengthens toward l_slack and its vertical force fades, which would unload the
-        // stance foot. From the landing time on, the CoM instead comes down behind the swing
-        // foot (at the late CoM speed), so the stance leg stays loaded and the swing leg can
-        // reach the lower ground.
-        if s.time >= step.swing.duration() {
-            let (t0, height) = *step.late_height.get_or_insert((s.time, com.position.y));
-            let speed = self.params.late_com_speed;
-            com.position.y = height - speed * (s.time - t0);
-            com.velocity.y = -speed;
-            com.acceleration.y = 0.0;
-        }
         // Eq. 5 from the estimated CoM state relative to the stance foot (§4.1).
         let rel = terms.com.position - step.foot;
         let v = terms.com.velocity;
@@ -447,7 +453,37 @@ impl Gait {
             .law
             .zeta(&StanceState::new(rel.x, rel.y, v.x, v.y), s.time);
         let mut landing = (terms.com.position.x + zeta, v.x);
-        if s.time >= step.swing.duration() {
+        let late = s.time >= step.swing.duration();
+        // A recovery step ([`crate::recovery_step`]): a foothold within the reach of the hip
+        // where it will be at the landing time, the CoM reference lowered as far as it needs.
+        let mut lowering = 0.0;
+        let recovery = &self.params.recovery;
+        step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
+        if step.recovering && !late {
+            let hip = terms.hip.x + v.x * (step.swing.duration() - s.time);
+            let reach = self.reach.max_offset();
+            landing.0 = landing.0.clamp(hip - reach, hip + reach);
+            let hip_above_com = terms.hip.y - terms.com.position.y;
+            let hip_height = com.position.y + hip_above_com - step.foot.y;
+            lowering = (hip_height - self.reach.hip_height(landing.0 - hip)).max(0.0);
+        }
+        let rate = recovery.lowering_rate * self.slip.dt;
+        let change = (lowering - step.lowering).clamp(-rate, rate);
+        step.lowering += change;
+        com.position.y -= step.lowering;
+        com.velocity.y -= change / self.slip.dt;
+        // A late touchdown (§2.4): the SLIP goes on with the current spring, but its CoM runs
+        // ahead of the robot's (whose CoM x is not tracked in single support, see `wbc`), its
+        // leg lengthens toward l_slack and its vertical force fades, which would unload the
+        // stance foot. From the landing time on, the CoM instead comes down behind the swing
+        // foot (at the late CoM speed), so the stance leg stays loaded and the swing leg can
+        // reach the lower ground; the swing foot goes straight down where its target stood.
+        if late {
+            let (t0, height) = *step.late_height.get_or_insert((s.time, com.position.y));
+            let speed = self.params.late_com_speed;
+            com.position.y = height - speed * (s.time - t0);
+            com.velocity.y = -speed;
+            com.acceleration.y = 0.0;
             landing = (*step.landing_x.get_or_insert(landing.0), 0.0);
         }
         let w = step.swing.at(s.time, landing.0, landing.1);
@@ -511,7 +547,7 @@ mod tests {
     fn gait_with(params: GaitParams, speed: f64) -> Gait {
         let mut slip = SlipParams::walking_robot();
         slip.mass = RobotParams::table2().total_mass();
-        Gait::new(params, slip, speed)
+        Gait::new(params, slip, RobotParams::table2().leg_length(), speed)
     }
 
     fn gait(speed: f64) -> Gait {
@@ -566,6 +602,36 @@ mod tests {
             assert_eq!(g.phase(), Phase::Launch);
             g.update(stand + 0.02, [true, true], &moving(0.0, v));
             assert_eq!(g.phase() == Phase::Step(Foot::Right), steps, "{handover}");
+        }
+    }
+
+    #[test]
+    fn a_pushed_swing_brings_the_com_down_toward_its_reach() {
+        let stand = GaitParams::default().stand_time;
+        let still = terms(0.0);
+        let ahead = still.foot(Foot::Right).position.x - still.com.position.x;
+        let v = ahead / (0.3 * SlipParams::walking_robot().foot.k_v);
+        let mut g = gait(0.3);
+        for k in 0..=((stand + 0.01) / 0.002) as u32 {
+            g.update(0.002 * f64::from(k), [true, true], &still);
+        }
+        g.update(stand + 0.02, [true, true], &moving(0.0, v));
+        assert_eq!(g.phase(), Phase::Step(Foot::Right));
+        let (mut calm, mut pushed) = (g.clone(), g);
+        let rate = GaitParams::default().recovery.lowering_rate * 0.002;
+        for k in 1..=5 {
+            let t = stand + 0.02 + 0.002 * f64::from(k);
+            let slow = calm.update(t, [true, false], &moving(0.0, 0.3)).unwrap();
+            // 3 m/s: Eq. 5's foothold lies far beyond the 0.18 m the leg reaches with the hip
+            // down at 0.44 m, so the CoM reference comes down at the lowering rate.
+            let fast = pushed.update(t, [true, false], &moving(0.0, 3.0)).unwrap();
+            let lowered = slow.com.position.y - fast.com.position.y;
+            assert!(
+                (lowered - rate * f64::from(k)).abs() < 1e-12,
+                "{k}: {lowered}"
+            );
+            let sink = slow.com.velocity.y - fast.com.velocity.y;
+            assert!((sink - rate / 0.002).abs() < 1e-9, "{k}: {sink}");
         }
     }
 

@@ -9,7 +9,8 @@
 //!   active-set solver and clarabel as the reference;
 //! - [`wbc`]: the whole-body controller (§3.3–3.4, Table 1, Eqs. 13–16);
 //! - [`estimator`]: the floating-base state from IMU, encoders and contacts;
-//! - [`gait`]: the walking state machine (§2.2–2.4, §4.1), with [`swing_foot`]'s trajectory;
+//! - [`gait`]: the walking state machine (§2.2–2.4, §4.1), with [`swing_foot`]'s trajectory
+//!   and [`recovery_step`]'s reach after a push;
 //! - [`Controller`]: `Sensors` in, `Actuation` out, once per 2 ms tick; [`packed`]: an
 //!   `Actuation` as a flat array for hosts that pass numbers.
 
@@ -22,6 +23,7 @@ pub mod io;
 pub mod model;
 pub mod packed;
 pub mod params;
+pub mod recovery_step;
 pub mod slip;
 pub mod swing_foot;
 pub mod wbc;

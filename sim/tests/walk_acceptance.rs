@@ -88,8 +88,9 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: every ±5 N·s case falls (0.1 and 0.3 m/s); even ±1 N·s leaves touchdown \
-            speed errors of 0.09-0.22 m/s from the 3rd touchdown on (`slipwalk margins`)"]
+#[ignore = "measured: 9 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 3 that walk and \
+            even ±1 N·s leave touchdown speed errors of 0.09-0.35 m/s from the 3rd touchdown on \
+            (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         let td = margins::touchdowns(speed).unwrap();

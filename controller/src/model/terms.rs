@@ -51,6 +51,8 @@ pub struct ModelTerms {
     pub feet: [PointTerms; 2],
     /// Whole-body centre of mass.
     pub com: PointTerms,
+    /// The hip (the floating base's origin, where both thighs hang), world x–z.
+    pub hip: Vector2<f64>,
     /// Torso posture.
     pub posture: PostureTerms,
 }
@@ -78,6 +80,7 @@ impl Default for ModelTerms {
             selection,
             feet: [PointTerms::zeros(); 2],
             com: PointTerms::zeros(),
+            hip: Vector2::zeros(),
             posture: PostureTerms {
                 angle: 0.0,
                 rate: 0.0,
@@ -104,6 +107,7 @@ impl ModelTerms {
             point.position += offset;
             point.velocity += velocity;
         }
+        self.hip += offset;
     }
 }
 
@@ -179,6 +183,7 @@ impl RobotModel {
             terms.jdot_qdot = point_jdot_qdot(&kin, *node, &p);
         }
         center_of_mass(&self.tree, &kin, &mut out.com);
+        out.hip = Vector2::new(q[dof::X], q[dof::Z]);
         let torso = dof::PITCH;
         out.posture.angle = kin.angle[torso];
         out.posture.rate = kin.twist[torso][0];
