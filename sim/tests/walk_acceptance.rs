@@ -115,7 +115,7 @@ fn course_noise_walks() -> Vec<u64> {
         .collect()
 }
 
-/// A floor under the measured robustness (13 of seeds 1–16 walk; 203 of seeds 1–256): a change
+/// A floor under the measured robustness (13 of seeds 1–16 walk; 205 of seeds 1–256): a change
 /// that drops it below 11 of 16 fails here.
 #[test]
 fn course_with_noise_mostly_walks() {
@@ -125,7 +125,7 @@ fn course_with_noise_mostly_walks() {
 
 #[test]
 #[ignore = "measured: seeds 2, 10 and 11 of 1-16 fall (2 on the ramp down, 10 on the stairs down, \
-            11 on the undulating ground); 203 of seeds 1-256 walk the 20 s"]
+            11 on the undulating ground); 205 of seeds 1-256 walk the 20 s"]
 fn course_with_noise() {
     assert_eq!(course_noise_walks(), (1..=16).collect::<Vec<_>>());
 }
