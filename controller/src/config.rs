@@ -186,6 +186,22 @@ impl Config {
                 )
             },
         )?;
+        let r = &self.gait.recovery;
+        check(
+            "gait.recovery",
+            r.speed_error > 0.0
+                && r.lowering_rate > 0.0
+                && r.lowering_rate.is_finite()
+                && r.min_hip_height > 0.0
+                && r.min_hip_height < r.leg_fraction
+                && r.leg_fraction <= 1.0,
+            || {
+                format!(
+                    "needs speed_error > 0, lowering_rate > 0 and 0 < min_hip_height < \
+                     leg_fraction <= 1, got {r:?}"
+                )
+            },
+        )?;
         check(
             "fault_damping",
             self.fault_damping.is_finite() && self.fault_damping >= 0.0,
@@ -216,8 +232,10 @@ mod tests {
     #[test]
     fn bad_values_name_their_field() {
         type Spoil = fn(&mut Config);
-        let cases: [(Spoil, &str); 4] = [
+        let cases: [(Spoil, &str); 6] = [
             (|c| c.speed = f64::NAN, "speed"),
+            (|c| c.gait.recovery.min_hip_height = 0.96, "gait.recovery"),
+            (|c| c.gait.recovery.speed_error = f64::NAN, "gait.recovery"),
             (|c| c.speed = 5.0, "speed"),
             (|c| c.slip.com_height = 0.6, "slip.com_height"),
             (|c| c.fault_damping = -1.0, "fault_damping"),

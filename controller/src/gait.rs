@@ -462,7 +462,7 @@ impl Gait {
         if step.recovering && !late {
             let hip = terms.hip.x + v.x * (step.swing.duration() - s.time);
             let reach = self.reach.max_offset();
-            landing.0 = landing.0.clamp(hip - reach, hip + reach);
+            landing.0 = landing.0.max(hip - reach).min(hip + reach);
             let hip_above_com = terms.hip.y - terms.com.position.y;
             let hip_height = com.position.y + hip_above_com - step.foot.y;
             lowering = (hip_height - self.reach.hip_height(landing.0 - hip)).max(0.0);
