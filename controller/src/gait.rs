@@ -177,8 +177,8 @@ struct Step {
 pub struct Gait {
     params: GaitParams,
     slip: SlipParams,
+    /// Hip to foot centre with the leg straight, m.
     leg_length: f64,
-    reach: Reach,
     optimizer: StiffnessOptimizer,
     speed: f64,
     phase: Phase,
@@ -205,7 +205,6 @@ impl Gait {
             params,
             slip,
             leg_length,
-            reach: Reach::new(&params.recovery, leg_length),
             optimizer: StiffnessOptimizer::new(slip, StiffnessSettings::default()),
             speed,
             phase: Phase::Standing,
@@ -460,12 +459,13 @@ impl Gait {
         let recovery = &self.params.recovery;
         step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
         if step.recovering && !late {
+            let leg = Reach::new(recovery, self.leg_length);
             let hip = terms.hip.x + v.x * (step.swing.duration() - s.time);
-            let reach = self.reach.max_offset();
+            let reach = leg.max_offset();
             landing.0 = landing.0.max(hip - reach).min(hip + reach);
             let hip_above_com = terms.hip.y - terms.com.position.y;
             let hip_height = com.position.y + hip_above_com - step.foot.y;
-            lowering = (hip_height - self.reach.hip_height(landing.0 - hip)).max(0.0);
+            lowering = (hip_height - leg.hip_height(landing.0 - hip)).max(0.0);
         }
         let rate = recovery.lowering_rate * self.slip.dt;
         let change = (lowering - step.lowering).clamp(-rate, rate);
