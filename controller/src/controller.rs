@@ -29,6 +29,10 @@ pub struct Diagnostics {
     pub foot_target: [f64; 2],
     /// Virtual spring length |CoM − stance foot|, m.
     pub spring_length: f64,
+    /// The whole-body controller's contact forces on the robot `[F_rx, F_rz, F_lx, F_lz]`
+    /// (N, world x–z; 0 for a swing foot and when no solve ran): what the WBC asked of the
+    /// ground within its friction cones (Eq. 15).
+    pub contact_force: [f64; 4],
     /// Set on the tick a touchdown was handled.
     pub touchdown: Option<TouchdownReport>,
     /// Wall time of the whole tick, µs.
@@ -159,6 +163,7 @@ impl Controller {
                             cmd.com.velocity.x,
                             cmd.com.velocity.y,
                         ];
+                        d.contact_force = result.force;
                         if let Some((_, target)) = cmd.swing {
                             d.foot_target = [target.position.x, target.position.y];
                         }

@@ -8,7 +8,7 @@
 //! [x, z, v_x, v_z]; 16–19 CoM reference; 20–21 swing-foot target [x, z]; 22 spring length;
 //! 23 tick µs; 24 HQP µs; 25 touchdown on this tick (0 / 1); 26–28 its `X^n`; 29–31 its
 //! `X_d^{n+1}`; 32 its solve status (0 converged, 1 iteration limit, 2 infeasible); 33 its solve
-//! µs.
+//! µs; 34–37 the WBC's contact forces [F_rx, F_rz, F_lx, F_lz].
 
 use crate::controller::{Actuation, Diagnostics};
 use crate::gait::TouchdownReport;
@@ -17,7 +17,7 @@ use crate::model::Foot;
 use crate::slip::SolveStatus;
 
 /// Number of values of a packed [`Actuation`].
-pub const PACKED_LEN: usize = 34;
+pub const PACKED_LEN: usize = 38;
 
 const STATUSES: [Status; 4] = [
     Status::Standing,
@@ -68,6 +68,7 @@ impl Actuation {
                 .unwrap_or(2) as f64;
             p[33] = t.solve_us;
         }
+        p[34..38].copy_from_slice(&d.contact_force);
         p
     }
 
@@ -109,6 +110,7 @@ impl Actuation {
                 com_reference: part(16),
                 foot_target: [p[20], p[21]],
                 spring_length: p[22],
+                contact_force: part(34),
                 touchdown,
                 tick_us: p[23],
                 hqp_us: p[24],
@@ -134,6 +136,7 @@ mod tests {
                 com_reference: [1.01, 0.41, 0.29, -0.05],
                 foot_target: [1.1, 0.02],
                 spring_length: 0.41,
+                contact_force: [0.0, 0.0, -3.5, 47.25],
                 touchdown: Some(TouchdownReport {
                     state: [0.31, -0.2, 0.4],
                     desired: [0.3, 0.0, 0.4],

@@ -164,6 +164,9 @@ pub struct TickRecord {
     /// Push force on the torso (world x, N), read back from `xfrc_applied` and averaged over
     /// the tick's physics steps.
     pub push_force: f64,
+    /// The feet's touch sensors [right, left] before `--noise` (N): MuJoCo's normal contact
+    /// force under the torques of the tick before.
+    pub touch: [f64; 2],
 }
 
 /// One touchdown handled by the walker.
@@ -441,6 +444,7 @@ where
     for k in 0..n_ticks {
         data.forward();
         let mut m = sensors.read(&data);
+        let touch = m.touch;
         if let Some(noise) = noise.as_mut() {
             noise.apply(&mut m);
         }
@@ -469,6 +473,7 @@ where
             truth: state,
             tick_us,
             push_force: 0.0,
+            touch,
         };
         if let Some(recorder) = recorder.as_mut() {
             recorder

@@ -37,7 +37,8 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
         "t,status,step,stance,phase,ks1,ks2,b1,b2,\
          com_x,com_z,com_vx,com_vz,ref_x,ref_z,ref_vx,ref_vz,foot_target_x,foot_target_z,\
          spring_length,tau_hip_r,tau_knee_r,tau_hip_l,tau_knee_l,\
-         imu_pitch,imu_pitch_rate,imu_ax,imu_az,contact_r,contact_l,tick_us,hqp_us,push_force",
+         imu_pitch,imu_pitch_rate,imu_ax,imu_az,contact_r,contact_l,tick_us,hqp_us,push_force,\
+         force_r_x,force_r_z,force_l_x,force_l_z,touch_r,touch_l",
     );
     if ground_truth {
         out.push_str(
@@ -82,6 +83,8 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
             d.hqp_us,
             t.push_force
         );
+        row(&mut out, &d.contact_force);
+        row(&mut out, &t.touch);
         if ground_truth {
             let g = &t.truth;
             row(&mut out, &[g.com[0], g.com[1], g.com_vel[0], g.com_vel[1]]);

@@ -201,7 +201,7 @@ def test_two_robots_walk_independently():
 
 
 # slipwalk::packed's layout of the diagnostics each instance publishes in plugin_state.
-STATUS, STEP, STANCE, SPRING, COM_ESTIMATE, PACKED_LEN = 0, 5, 6, slice(8, 12), slice(12, 16), 34
+STATUS, STEP, STANCE, SPRING, COM_ESTIMATE, PACKED_LEN = 0, 5, 6, slice(8, 12), slice(12, 16), 38
 
 
 def test_diagnostics_are_published_in_plugin_state():
