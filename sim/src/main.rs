@@ -39,7 +39,8 @@ enum Command {
     ///
     /// Writes DIR/summary.json, log.csv (per tick), steps.csv (per touchdown), fig7.png
     /// (stiffness, damping, spring length, CoM velocity), fig8.png (step period), fig9.png
-    /// (step length), report.html (all of it on one self-contained page) and, with --video,
+    /// (step length), contact.png (the stance foot's contact force, the WBC's against MuJoCo's
+    /// and against ±μ), report.html (all of it on one self-contained page) and, with --video,
     /// walk.gif. The controller reads only the scene's sensors; metrics use MuJoCo's true
     /// state.
     Walk {

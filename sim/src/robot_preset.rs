@@ -30,6 +30,14 @@ impl Robot {
         }
     }
 
+    /// The controller's configuration for this robot.
+    pub fn config(self) -> slipwalk::Config {
+        match self {
+            Robot::Paper => slipwalk::Config::paper(),
+            Robot::Large => slipwalk::Config::large(),
+        }
+    }
+
     /// The preset whose mass is within 25 % of `mass`, if any (the two are 13× apart).
     pub fn from_mass(mass: f64) -> Option<Robot> {
         [Robot::Paper, Robot::Large]

@@ -220,10 +220,7 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
 
 /// The controller for a scene: the preset of its robot at the desired speed and QP backend.
 pub fn controller_config(setup: &WalkSetup) -> Config {
-    let mut config = match setup.robot {
-        Robot::Paper => Config::paper(),
-        Robot::Large => Config::large(),
-    };
+    let mut config = setup.robot.config();
     config.speed = setup.speed;
     config.backend = setup.qp;
     config

@@ -1,5 +1,5 @@
 //! `report.html`: one self-contained page of a walk — the outcome (a red banner for a fall),
-//! the video, the summary table, the figures (Figs. 7–9 analogues) and the step table. Images
+//! the video, the summary table, the figures (Figs. 7–9 analogues and the contact forces) and the step table. Images
 //! are embedded as base64 `data:` URLs; the page loads nothing and runs no script.
 
 use std::fmt::Write as _;

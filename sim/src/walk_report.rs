@@ -1,5 +1,5 @@
 //! The directory a walk writes: `summary.json`, `log.csv`, `steps.csv`, `fig7.png`,
-//! `fig8.png`, `fig9.png`, `report.html` (all of it on one page) and, with `--video`,
+//! `fig8.png`, `fig9.png`, `contact.png`, `report.html` (all of it on one page) and, with `--video`,
 //! `walk.gif`.
 
 use std::path::Path;
@@ -10,7 +10,7 @@ use crate::walk_video::VIDEO_FILE;
 use crate::{walk_log, walk_plots};
 
 /// The figures of the report: file and caption.
-const FIGURES: [(&str, &str); 3] = [
+const FIGURES: [(&str, &str); 4] = [
     (
         "fig7.png",
         "Fig. 7 analogue: (a) stiffness and (b) damping chosen at each touchdown, (c) virtual \
@@ -18,6 +18,11 @@ const FIGURES: [(&str, &str); 3] = [
     ),
     ("fig8.png", "Fig. 8 analogue: step period"),
     ("fig9.png", "Fig. 9 analogue: step length"),
+    (
+        "contact.png",
+        "Stance foot contact force: (a) normal force asked by the WBC and measured by MuJoCo's \
+         touch sensor, (b) F_x/F_z against the friction cone ±μ (Eq. 15)",
+    ),
 ];
 
 fn write(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), String> {

@@ -352,7 +352,7 @@ fn outputs_of_a_short_run() {
     assert!(log.lines().next().unwrap().contains("true_com_x"));
     let steps = std::fs::read_to_string(dir.join("steps.csv")).unwrap();
     assert_eq!(steps.lines().count(), 1);
-    for png in ["fig7.png", "fig8.png", "fig9.png"] {
+    for png in ["fig7.png", "fig8.png", "fig9.png", "contact.png"] {
         assert!(
             std::fs::metadata(dir.join(png)).unwrap().len() > 1000,
             "{png}"

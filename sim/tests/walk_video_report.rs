@@ -203,8 +203,8 @@ fn a_flat_walk_video_and_report_render() {
     assert!(html.contains("data:image/gif;base64,"));
     assert_eq!(
         html.matches("data:image/png;base64,").count(),
-        3,
-        "Figs. 7–9"
+        4,
+        "Figs. 7–9 and the contact forces"
     );
     assert!(html.contains("<table id=\"steps\">") && html.contains("<table id=\"summary\">"));
     assert!(
