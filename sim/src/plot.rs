@@ -4,6 +4,9 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
+/// Series with more points than this are drawn 1 px wide.
+const DENSE: usize = 2000;
+
 /// One line (or markers) on a panel.
 pub struct Series<'a> {
     pub name: &'a str,
@@ -62,10 +65,13 @@ pub fn panels_png(
             .map_err(|e| e.to_string())?;
         for s in &panel.series {
             let color = s.color;
+            // A 2-px polyline's miter joins overshoot far past the data at the spikes of a
+            // per-tick series; dense series are drawn 1 px wide.
+            let width = if s.points.len() > DENSE { 1 } else { 2 };
             chart
                 .draw_series(LineSeries::new(
                     s.points.iter().copied(),
-                    color.stroke_width(2),
+                    color.stroke_width(width),
                 ))
                 .map_err(|e| e.to_string())?
                 .label(s.name)

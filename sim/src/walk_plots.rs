@@ -36,38 +36,37 @@ fn per_step(run: &WalkRun, f: impl Fn(&StepRecord) -> f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// `contact.png`: in single support, (a) the stance foot's normal force as the WBC asks it and
-/// as MuJoCo's touch sensor measures it, (b) its F_x/F_z against ±μ. Values are clipped to 3
-/// weights and ±2μ, so the spikes of a fall do not flatten the walk.
+/// `contact.png`, in single support: (a) MuJoCo's touch sensor on the next tick minus the normal
+/// force the WBC asked of the stance foot, in robot weights (0 when MuJoCo delivers what the WBC
+/// asks; spikes at impacts), (b) the WBC's F_x/F_z against ±μ (Eq. 15). Clipped at ±1 weight and
+/// ±2μ, so the spikes of a fall do not flatten the walk.
 fn contact_figure(dir: &Path, run: &WalkRun) -> Result<(), String> {
     let config = run.summary.robot.config();
     let mu = config.robot.friction;
     let weight = config.slip.mass * config.slip.gravity;
-    let clip = |v: f64, limit: f64| v.clamp(-limit, limit);
     let stance = || {
-        run.ticks
-            .iter()
-            .filter_map(|t| t.diagnostics.stance.map(|f| (t, f.index())))
+        run.ticks.windows(2).filter_map(|w| {
+            let d = &w[0].diagnostics;
+            let foot = d.stance?.index();
+            (w[1].diagnostics.step == d.step).then_some((&w[0], &w[1], foot))
+        })
     };
-    let normal = stance()
-        .map(|(t, k)| {
+    let mismatch = stance()
+        .map(|(now, next, k)| {
+            let asked = now.diagnostics.contact_force[2 * k + 1];
             (
-                t.time,
-                clip(t.diagnostics.contact_force[2 * k + 1], 3.0 * weight),
+                now.time,
+                ((next.touch[k] - asked) / weight).clamp(-1.0, 1.0),
             )
         })
         .collect();
-    let touch = stance()
-        .map(|(t, k)| (t.time, clip(t.touch[k], 3.0 * weight)))
-        .collect();
     let ratio = stance()
-        .map(|(t, k)| (t, k, t.diagnostics.contact_force[2 * k + 1]))
-        .filter(|&(_, _, fz)| fz > 0.0)
-        .map(|(t, k, fz)| {
-            (
-                t.time,
-                clip(t.diagnostics.contact_force[2 * k] / fz, 2.0 * mu),
-            )
+        .filter_map(|(now, _, k)| {
+            let f = &now.diagnostics.contact_force;
+            (f[2 * k + 1] > 0.0).then(|| {
+                let r = f[2 * k] / f[2 * k + 1];
+                (now.time, r.clamp(-2.0 * mu, 2.0 * mu))
+            })
         })
         .collect();
     let (t0, t1) = (
@@ -76,13 +75,10 @@ fn contact_figure(dir: &Path, run: &WalkRun) -> Result<(), String> {
     );
     let panels = [
         Panel {
-            title: "(a) stance foot normal force (clipped at 3 m g)",
+            title: "(a) stance foot: MuJoCo touch - WBC F_z (clipped at ±1)",
             x_label: "t (s)",
-            y_label: "N",
-            series: vec![
-                series("WBC F_z", normal, BLUE, false),
-                series("MuJoCo touch", touch, RED, false),
-            ],
+            y_label: "robot weights",
+            series: vec![series("next tick's touch - F_z", mismatch, RED, false)],
         },
         Panel {
             title: "(b) stance foot F_x / F_z against ±μ (clipped at ±2μ)",

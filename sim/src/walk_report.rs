@@ -20,8 +20,8 @@ const FIGURES: [(&str, &str); 4] = [
     ("fig9.png", "Fig. 9 analogue: step length"),
     (
         "contact.png",
-        "Stance foot contact force: (a) normal force asked by the WBC and measured by MuJoCo's \
-         touch sensor, (b) F_x/F_z against the friction cone ±μ (Eq. 15)",
+        "Stance foot contact force: (a) MuJoCo's touch sensor minus the normal force the WBC \
+         asked (robot weights), (b) F_x/F_z against the friction cone ±μ (Eq. 15)",
     ),
 ];
 
