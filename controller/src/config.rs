@@ -186,6 +186,10 @@ impl Config {
                 )
             },
         )?;
+        self.gait.validate().map_err(|message| ConfigError {
+            field: "gait",
+            message,
+        })?;
         let r = &self.gait.recovery;
         check(
             "gait.recovery",
@@ -232,8 +236,11 @@ mod tests {
     #[test]
     fn bad_values_name_their_field() {
         type Spoil = fn(&mut Config);
-        let cases: [(Spoil, &str); 6] = [
+        let cases: [(Spoil, &str); 9] = [
             (|c| c.speed = f64::NAN, "speed"),
+            (|c| c.gait.contact_debounce = 0, "gait"),
+            (|c| c.gait.min_swing_fraction = f64::NAN, "gait"),
+            (|c| c.gait.max_slope = 2.0, "gait"),
             (|c| c.gait.recovery.min_hip_height = 0.96, "gait.recovery"),
             (|c| c.gait.recovery.speed_error = f64::NAN, "gait.recovery"),
             (|c| c.speed = 5.0, "speed"),

@@ -125,6 +125,48 @@ impl Default for GaitParams {
     }
 }
 
+impl GaitParams {
+    /// Checks every field but `recovery` ([`crate::Config::validate`] checks that): a NaN or
+    /// an out-of-range value would otherwise reach the tick, e.g. a `contact_debounce` of 0
+    /// ends every swing without contact, a NaN `min_swing_fraction` never ends one.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = [
+            ("launch_accel", self.launch_accel),
+            ("launch_speed", self.launch_speed),
+            ("speed_ramp", self.speed_ramp),
+            ("late_foot_speed", self.late_foot_speed),
+            ("max_pitch", self.max_pitch),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("{name} must be finite and > 0, got {v}"));
+            }
+        }
+        let unbounded = f64::INFINITY;
+        let ranges = [
+            ("stand_time", self.stand_time, unbounded),
+            ("launch_handover", self.launch_handover, unbounded),
+            ("max_speed_change", self.max_speed_change, unbounded),
+            ("min_swing_fraction", self.min_swing_fraction, 1.0),
+            ("late_com_speed", self.late_com_speed, unbounded),
+            ("swing_clearance", self.swing_clearance, unbounded),
+            ("max_slope", self.max_slope, std::f64::consts::FRAC_PI_2),
+            ("drop_for_max_slope", self.drop_for_max_slope, unbounded),
+            ("spring_relaxation", self.spring_relaxation, 1.0),
+            ("min_height_fraction", self.min_height_fraction, 1.0),
+        ];
+        for (name, v, hi) in ranges {
+            if !(v.is_finite() && (0.0..=hi).contains(&v)) {
+                return Err(format!("{name} must be finite and in [0, {hi}], got {v}"));
+            }
+        }
+        if self.contact_debounce == 0 {
+            return Err("contact_debounce must be at least 1 tick".into());
+        }
+        Ok(())
+    }
+}
+
 /// What a touchdown did, for diagnostics.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TouchdownReport {
