@@ -44,7 +44,8 @@ fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
         }
     }
     assert!(worst <= 1e-9, "largest difference {worst:e}");
-    // The diagnostics the plugin published: the same touchdowns, spring and status per tick.
+    // The diagnostics the plugin published: the same touchdowns, spring and status per tick,
+    // the same CoM reference and contact forces.
     assert!(plugin.steps.len() > 15, "{} touchdowns", plugin.steps.len());
     assert_eq!(plugin.steps.len(), inprocess.steps.len());
     for (p, i) in plugin.steps.iter().zip(&inprocess.steps) {
@@ -58,12 +59,9 @@ fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
     for (p, i) in plugin.ticks.iter().zip(&inprocess.ticks) {
         assert_eq!(p.status, i.status);
         assert_eq!(p.diagnostics.step, i.diagnostics.step);
-        for (x, y) in p
-            .diagnostics
-            .com_reference
-            .iter()
-            .zip(i.diagnostics.com_reference)
-        {
+        let (a, b) = (&p.diagnostics, &i.diagnostics);
+        let published = a.com_reference.iter().chain(&a.contact_force);
+        for (x, y) in published.zip(b.com_reference.iter().chain(&b.contact_force)) {
             assert!((x - y).abs() <= 1e-9);
         }
     }
