@@ -12,7 +12,7 @@ use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
 use slipwalk_sim::walk_video::VideoSettings;
-use slipwalk_sim::{csv, margins, scene, stats, walk_report};
+use slipwalk_sim::{csv, fall_cause, margins, scene, stats, walk_report};
 
 #[derive(Parser)]
 #[command(
@@ -91,6 +91,30 @@ enum Command {
         #[arg(long, value_name = "WxH[@FPS]", default_value = "480x270@25")]
         video_size: VideoSettings,
     },
+    /// Where and how the walk falls with sensor noise: walks the scene with noise seeds
+    /// FIRST..FIRST+SEEDS-1 (in process) and classifies each fall from MuJoCo's true state
+    /// (the terrain under the CoM; a foot landing on a box corner, a sliding stance foot, or
+    /// other). Writes DIR/falls.md.
+    Falls {
+        /// A scene name in models/scenes or a path to an MJCF file.
+        #[arg(long, default_value = "course")]
+        scene: String,
+        /// Number of noise seeds.
+        #[arg(long, default_value_t = 128)]
+        seeds: u64,
+        /// The first noise seed.
+        #[arg(long, default_value_t = 1)]
+        first: u64,
+        /// Desired walking speed (m/s).
+        #[arg(long, default_value_t = 0.3)]
+        speed: f64,
+        /// Simulated time per run (s).
+        #[arg(long, default_value_t = 20.0)]
+        duration: f64,
+        /// Output directory.
+        #[arg(long, default_value = "out/falls")]
+        out: PathBuf,
+    },
     /// Robustness margins (issue 5): ±1…10 N·s pushes in early, mid and late single support
     /// at 0.1 and 0.3 m/s, and single steps of 1…10 cm up and down with exact sensors and
     /// noise seeds. Writes DIR/margins.md (and the step scenes).
@@ -108,6 +132,14 @@ fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Slip { steps, out } => slip(steps, &out),
         Command::Margins { seeds, out } => margins(seeds, &out),
+        Command::Falls {
+            scene,
+            seeds,
+            first,
+            speed,
+            duration,
+            out,
+        } => falls(&scene, first, seeds, speed, duration, &out),
         Command::Walk {
             scene,
             robot,
@@ -193,6 +225,36 @@ fn margins(seeds: u64, out: &Path) -> Result<(), String> {
     write(&out.join("margins.md"), &report)?;
     println!("{report}");
     println!("wrote {}/margins.md", out.display());
+    Ok(())
+}
+
+fn falls(
+    scene: &str,
+    first: u64,
+    seeds: u64,
+    speed: f64,
+    duration: f64,
+    out: &Path,
+) -> Result<(), String> {
+    if seeds == 0 {
+        return Err("--seeds must be at least 1".into());
+    }
+    let plan = fall_cause::FallsPlan {
+        scene: scene::resolve(scene).map_err(|e| e.to_string())?,
+        seeds: first..=first.saturating_add(seeds - 1),
+        speed,
+        duration,
+    };
+    let report = fall_cause::run_falls(&plan, |done, total| {
+        eprint!("\rslipwalk falls: {done}/{total} runs");
+    })
+    .map_err(|e| e.to_string())?;
+    eprintln!();
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let text = report.markdown();
+    write(&out.join("falls.md"), &text)?;
+    println!("{text}");
+    println!("wrote {}/falls.md", out.display());
     Ok(())
 }
 

@@ -1,0 +1,303 @@
+//! `slipwalk falls`: walks a scene with `--noise` seeds and says where and how each fall began,
+//! from MuJoCo's true state (the README's noise-row figures).
+//!
+//! - **Where**: the box of a corner landing, else the terrain feature under the last foothold
+//!   ([`Terrain::under`]; under the CoM if the walk never stepped).
+//! - **How**, the first that applies:
+//!   - `corner`: one of the last [`LAST_TOUCHDOWNS`] touchdowns put the foot sphere on the
+//!     corner of a flat box top ([`Terrain::corner`]);
+//!   - `slide`: the stance foot moved faster than [`SLIDE_SPEED`] within [`SLIDE_WINDOW`]
+//!     before the first torque of at least [`BIG_TORQUE`] in the last second (or before the
+//!     fall, if there is none);
+//!   - `other`.
+
+use std::fmt::Write as _;
+
+use crate::parallel::parallel;
+use crate::scene::Scene;
+use crate::terrain::Terrain;
+use crate::walk::{self, TickRecord, WalkError, WalkOptions, WalkRun};
+
+/// Touchdowns before the fall checked for a corner landing.
+pub const LAST_TOUCHDOWNS: usize = 3;
+/// Stance-foot speed that counts as sliding, m/s.
+pub const SLIDE_SPEED: f64 = 1.0;
+/// How long before the first big torque a slide counts, s.
+pub const SLIDE_WINDOW: f64 = 0.2;
+/// A joint torque of at least this marks the controller fighting the fall, N·m.
+pub const BIG_TORQUE: f64 = 60.0;
+
+/// How a fall began.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cause {
+    Corner,
+    Slide,
+    Other,
+}
+
+impl Cause {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Cause::Corner => "corner",
+            Cause::Slide => "slide",
+            Cause::Other => "other",
+        }
+    }
+}
+
+/// One fall.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fall {
+    pub seed: u64,
+    /// When it was detected, s.
+    pub time: f64,
+    /// True CoM x then, m.
+    pub x: f64,
+    /// Where it began (see the module doc).
+    pub feature: String,
+    pub cause: Cause,
+    /// For a corner landing: the box and the foot centre [x, z] at its touchdown.
+    pub corner: Option<(String, [f64; 2])>,
+}
+
+/// A corner landing among the last touchdowns of `ticks`: the box and the foot centre.
+fn corner_landing(
+    ticks: &[TickRecord],
+    terrain: &Terrain,
+    radius: f64,
+) -> Option<(String, [f64; 2])> {
+    ticks
+        .iter()
+        .filter(|t| t.diagnostics.touchdown.is_some())
+        .rev()
+        .take(LAST_TOUCHDOWNS)
+        .find_map(|t| {
+            let foot = t.truth.feet[t.diagnostics.stance?.index()];
+            terrain.corner(foot, radius).map(|f| (f.name.clone(), foot))
+        })
+}
+
+/// Whether the stance foot slid in the window before the first big torque of the last second.
+fn slid(ticks: &[TickRecord]) -> bool {
+    let Some(end) = ticks.last().map(|t| t.time) else {
+        return false;
+    };
+    let last_second: Vec<&TickRecord> = ticks.iter().filter(|t| t.time >= end - 1.0).collect();
+    let onset = last_second
+        .iter()
+        .find(|t| t.torque.iter().any(|tau| tau.abs() >= BIG_TORQUE))
+        .map_or(end, |t| t.time);
+    last_second.windows(2).any(|w| {
+        let (a, b) = (&w[0], &w[1]);
+        let Some(foot) = b.diagnostics.stance else {
+            return false;
+        };
+        let same_stance =
+            a.diagnostics.stance == Some(foot) && a.diagnostics.step == b.diagnostics.step;
+        let (p, q) = (a.truth.feet[foot.index()], b.truth.feet[foot.index()]);
+        let speed = (q[0] - p[0]).hypot(q[1] - p[1]) / (b.time - a.time);
+        same_stance && b.time >= onset - SLIDE_WINDOW && b.time <= onset && speed > SLIDE_SPEED
+    })
+}
+
+/// Where and how `run` (of noise `seed`) fell; `None` if it walked. `foot_radius` is the
+/// robot's foot sphere, m.
+pub fn classify(seed: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -> Option<Fall> {
+    if !run.summary.fell {
+        return None;
+    }
+    let last = run.ticks.last()?;
+    let corner = corner_landing(&run.ticks, terrain, foot_radius);
+    let cause = if corner.is_some() {
+        Cause::Corner
+    } else if slid(&run.ticks) {
+        Cause::Slide
+    } else {
+        Cause::Other
+    };
+    let foothold = run
+        .ticks
+        .iter()
+        .rev()
+        .find_map(|t| {
+            t.diagnostics
+                .touchdown
+                .and(t.diagnostics.stance)
+                .map(|f| t.truth.feet[f.index()][0])
+        })
+        .unwrap_or(last.truth.com[0]);
+    let feature = match &corner {
+        Some((name, _)) => name.clone(),
+        None => terrain.under(foothold).to_owned(),
+    };
+    Some(Fall {
+        seed,
+        time: last.time,
+        x: last.truth.com[0],
+        feature,
+        cause,
+        corner,
+    })
+}
+
+/// What `slipwalk falls` runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FallsPlan {
+    pub scene: Scene,
+    pub seeds: std::ops::RangeInclusive<u64>,
+    pub speed: f64,
+    pub duration: f64,
+}
+
+/// The falls of a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FallsReport {
+    pub plan: FallsPlan,
+    pub falls: Vec<Fall>,
+}
+
+/// Walks every seed of `plan` in process; `progress(done, total)` after each run.
+pub fn run_falls(
+    plan: &FallsPlan,
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<FallsReport, WalkError> {
+    let model = walk::load_model(&plan.scene.path, walk::Driver::InProcess)?;
+    let terrain = Terrain::new(&model);
+    let seeds: Vec<u64> = plan.seeds.clone().collect();
+    let results = parallel(
+        &seeds,
+        |&seed| {
+            let options = WalkOptions {
+                speed: plan.speed,
+                duration: plan.duration,
+                noise: Some(seed),
+                ..WalkOptions::new(plan.scene.clone())
+            };
+            walk::run(&options).map(|run| {
+                let radius = run.summary.robot.config().robot.foot_radius;
+                classify(seed, &run, &terrain, radius)
+            })
+        },
+        progress,
+    );
+    let falls = results
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+        .collect();
+    Ok(FallsReport {
+        plan: plan.clone(),
+        falls,
+    })
+}
+
+impl FallsReport {
+    /// Falls by feature (in the order they first appear along x) and cause.
+    pub fn counts(&self) -> Vec<(String, [usize; 3])> {
+        let mut by_x: Vec<&Fall> = self.falls.iter().collect();
+        by_x.sort_by(|a, b| a.x.total_cmp(&b.x));
+        let mut rows: Vec<(String, [usize; 3])> = Vec::new();
+        for f in by_x {
+            let i = match rows.iter().position(|(name, _)| *name == f.feature) {
+                Some(i) => i,
+                None => {
+                    rows.push((f.feature.clone(), [0; 3]));
+                    rows.len() - 1
+                }
+            };
+            rows[i].1[f.cause as usize] += 1;
+        }
+        rows
+    }
+
+    /// The report as Markdown: the counts, then one row per fall.
+    pub fn markdown(&self) -> String {
+        let p = &self.plan;
+        let runs = p.seeds.clone().count();
+        let mut out = format!(
+            "# Falls: {}, noise seeds {}–{}, {} m/s, {} s\n\n{} of {runs} walk the {} s; {} fall.\n\n\
+             | where (last foothold) | falls | corner | slide | other |\n|---|---|---|---|---|\n",
+            p.scene.name,
+            p.seeds.start(),
+            p.seeds.end(),
+            p.speed,
+            p.duration,
+            runs - self.falls.len(),
+            p.duration,
+            self.falls.len()
+        );
+        for (feature, c) in self.counts() {
+            let total: usize = c.iter().sum();
+            let _ = writeln!(
+                out,
+                "| {feature} | {total} | {} | {} | {} |",
+                c[0], c[1], c[2]
+            );
+        }
+        out.push_str(
+            "\ncorner: a foot centre within the sphere's radius past a flat box's top edge at one \
+             of the last 3 touchdowns; slide: the stance foot faster than 1 m/s within 0.2 s \
+             before the first torque ≥ 60 N·m.\n\n| seed | t (s) | CoM x (m) | where | how |\n\
+             |---|---|---|---|---|\n",
+        );
+        for f in &self.falls {
+            let how = match &f.corner {
+                Some((name, [x, z])) => format!("corner of {name} (foot at x {x:.3}, z {z:.3})"),
+                None => f.cause.as_str().to_owned(),
+            };
+            let _ = writeln!(
+                out,
+                "| {} | {:.2} | {:.2} | {} | {how} |",
+                f.seed, f.time, f.x, f.feature
+            );
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use slipwalk::model::Foot;
+
+    /// 1 s of right-foot stance at 500 Hz; the foot moves at `foot_speed` (m/s) from 0.8 s on
+    /// and the hip torque reaches 80 N·m at 0.9 s.
+    fn stance(foot_speed: f64) -> Vec<TickRecord> {
+        (0..500)
+            .map(|k| {
+                let time = 0.002 * f64::from(k);
+                let mut t = TickRecord {
+                    time,
+                    sensors: Default::default(),
+                    torque: [0.0; 4],
+                    status: slipwalk::Status::Walking,
+                    diagnostics: Default::default(),
+                    truth: Default::default(),
+                    tick_us: 0.0,
+                    push_force: 0.0,
+                    touch: [0.0; 2],
+                };
+                t.diagnostics.stance = Some(Foot::Right);
+                t.truth.feet[0][0] = foot_speed * (time - 0.8).max(0.0);
+                if time >= 0.9 {
+                    t.torque[0] = 80.0;
+                }
+                t
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_stance_foot_faster_than_the_threshold_before_the_torque_is_a_slide() {
+        assert!(slid(&stance(2.0)));
+        assert!(!slid(&stance(0.5)), "slower than SLIDE_SPEED");
+        assert!(!slid(&stance(0.0)));
+        // A slide that starts only after the big torque does not count.
+        let mut late = stance(0.0);
+        for t in late.iter_mut().filter(|t| t.time > 0.95) {
+            t.truth.feet[0][0] = 2.0 * (t.time - 0.95);
+        }
+        assert!(!slid(&late));
+    }
+}
