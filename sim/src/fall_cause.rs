@@ -28,19 +28,36 @@ pub const SLIDE_WINDOW: f64 = 0.2;
 pub const BIG_TORQUE: f64 = 60.0;
 
 /// How a fall began.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Cause {
-    Corner,
+    /// A touchdown on the corner of the box `feature`, the foot centre at `foot` = [x, z].
+    Corner {
+        feature: String,
+        foot: [f64; 2],
+    },
     Slide,
     Other,
 }
 
 impl Cause {
-    pub fn as_str(self) -> &'static str {
+    /// Its column in [`FallsReport::counts`].
+    pub fn column(&self) -> usize {
         match self {
-            Cause::Corner => "corner",
-            Cause::Slide => "slide",
-            Cause::Other => "other",
+            Cause::Corner { .. } => 0,
+            Cause::Slide => 1,
+            Cause::Other => 2,
+        }
+    }
+
+    /// The report's wording.
+    pub fn describe(&self) -> String {
+        match self {
+            Cause::Corner {
+                feature,
+                foot: [x, z],
+            } => format!("corner of {feature} (foot at x {x:.3}, z {z:.3})"),
+            Cause::Slide => "slide".into(),
+            Cause::Other => "other".into(),
         }
     }
 }
@@ -56,25 +73,14 @@ pub struct Fall {
     /// Where it began (see the module doc).
     pub feature: String,
     pub cause: Cause,
-    /// For a corner landing: the box and the foot centre [x, z] at its touchdown.
-    pub corner: Option<(String, [f64; 2])>,
 }
 
-/// A corner landing among the last touchdowns of `ticks`: the box and the foot centre.
-fn corner_landing(
-    ticks: &[TickRecord],
-    terrain: &Terrain,
-    radius: f64,
-) -> Option<(String, [f64; 2])> {
-    ticks
-        .iter()
-        .filter(|t| t.diagnostics.touchdown.is_some())
-        .rev()
-        .take(LAST_TOUCHDOWNS)
-        .find_map(|t| {
-            let foot = t.truth.feet[t.diagnostics.stance?.index()];
-            terrain.corner(foot, radius).map(|f| (f.name.clone(), foot))
-        })
+/// The true centre of the new stance foot at each touchdown of `ticks`, the last first.
+fn footholds(ticks: &[TickRecord]) -> impl Iterator<Item = [f64; 2]> + '_ {
+    ticks.iter().rev().filter_map(|t| {
+        t.diagnostics.touchdown?;
+        Some(t.truth.feet[t.diagnostics.stance?.index()])
+    })
 }
 
 /// Whether the stance foot slid in the window before the first big torque of the last second.
@@ -107,28 +113,28 @@ pub fn classify(seed: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -
         return None;
     }
     let last = run.ticks.last()?;
-    let corner = corner_landing(&run.ticks, terrain, foot_radius);
-    let cause = if corner.is_some() {
-        Cause::Corner
-    } else if slid(&run.ticks) {
-        Cause::Slide
-    } else {
-        Cause::Other
-    };
-    let foothold = run
-        .ticks
-        .iter()
-        .rev()
-        .find_map(|t| {
-            t.diagnostics
-                .touchdown
-                .and(t.diagnostics.stance)
-                .map(|f| t.truth.feet[f.index()][0])
-        })
-        .unwrap_or(last.truth.com[0]);
-    let feature = match &corner {
-        Some((name, _)) => name.clone(),
-        None => terrain.under(foothold).to_owned(),
+    let corner = footholds(&run.ticks)
+        .take(LAST_TOUCHDOWNS)
+        .find_map(|foot| Some((terrain.corner(foot, foot_radius)?, foot)));
+    let (feature, cause) = match corner {
+        Some((f, foot)) => (
+            f.name.clone(),
+            Cause::Corner {
+                feature: f.name.clone(),
+                foot,
+            },
+        ),
+        None => {
+            let x = footholds(&run.ticks)
+                .next()
+                .map_or(last.truth.com[0], |foot| foot[0]);
+            let cause = if slid(&run.ticks) {
+                Cause::Slide
+            } else {
+                Cause::Other
+            };
+            (terrain.under(x).to_owned(), cause)
+        }
     };
     Some(Fall {
         seed,
@@ -136,7 +142,6 @@ pub fn classify(seed: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -
         x: last.truth.com[0],
         feature,
         cause,
-        corner,
     })
 }
 
@@ -206,7 +211,7 @@ impl FallsReport {
                     rows.len() - 1
                 }
             };
-            rows[i].1[f.cause as usize] += 1;
+            rows[i].1[f.cause.column()] += 1;
         }
         rows
     }
@@ -242,14 +247,14 @@ impl FallsReport {
              |---|---|---|---|---|\n",
         );
         for f in &self.falls {
-            let how = match &f.corner {
-                Some((name, [x, z])) => format!("corner of {name} (foot at x {x:.3}, z {z:.3})"),
-                None => f.cause.as_str().to_owned(),
-            };
             let _ = writeln!(
                 out,
-                "| {} | {:.2} | {:.2} | {} | {how} |",
-                f.seed, f.time, f.x, f.feature
+                "| {} | {:.2} | {:.2} | {} | {} |",
+                f.seed,
+                f.time,
+                f.x,
+                f.feature,
+                f.cause.describe()
             );
         }
         out
