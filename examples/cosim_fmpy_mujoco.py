@@ -122,10 +122,11 @@ def clearance(s: TrueState) -> float:
 
 @dataclass
 class Run:
-    """One row per tick: time, torques, status and the true state."""
+    """One row per tick: time, torques, the WBC's contact forces, status and the true state."""
 
     t: list = field(default_factory=list)
     torque: list = field(default_factory=list)
+    force: list = field(default_factory=list)
     status: list = field(default_factory=list)
     com: list = field(default_factory=list)
     pitch: list = field(default_factory=list)
@@ -145,6 +146,7 @@ def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float
     inputs += [vr["imu_pitch"], vr["imu_pitch_rate"], vr["imu_accel_x"], vr["imu_accel_z"]]
     contacts = [vr["contact_r"], vr["contact_l"]]
     torques = [vr[f"{j}_torque"] for j in JOINTS]
+    forces = [vr[f"force_{foot}_{axis}"] for foot in "rl" for axis in "xz"]
 
     model = mujoco.MjModel.from_xml_path(str(scene))
     data = mujoco.MjData(model)
@@ -186,6 +188,7 @@ def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float
             state = truth.read(data)
             out.t.append(data.time)
             out.torque.append(tau)
+            out.force.append(fmu.getReal(forces))
             out.status.append(status)
             out.com.append(state.com)
             out.pitch.append(state.pitch)

@@ -89,7 +89,7 @@ pub const N_REAL_INPUTS: usize = 12;
 /// The parameter index of the desired speed, the one tunable parameter.
 pub const SPEED: usize = 0;
 /// Number of Real outputs.
-pub const N_REAL_OUTPUTS: usize = 13;
+pub const N_REAL_OUTPUTS: usize = 17;
 
 use Slot::*;
 
@@ -318,10 +318,35 @@ pub const VARIABLES: [Variable; N_PARAMETERS + N_REAL_INPUTS + 2 + N_REAL_OUTPUT
         None,
         "0 standing, 1 walking, 2 fault, 3 stopped",
     ),
+    // After `status`, so the value references above stay those of earlier versions.
+    var(
+        "force_r_x",
+        RealOutput(13),
+        Some("N"),
+        "Contact force on the robot the WBC asks of the right foot, x (0 in swing; Eq. 15)",
+    ),
+    var(
+        "force_r_z",
+        RealOutput(14),
+        Some("N"),
+        "Contact force on the robot the WBC asks of the right foot, z (0 in swing)",
+    ),
+    var(
+        "force_l_x",
+        RealOutput(15),
+        Some("N"),
+        "Contact force on the robot the WBC asks of the left foot, x (0 in swing; Eq. 15)",
+    ),
+    var(
+        "force_l_z",
+        RealOutput(16),
+        Some("N"),
+        "Contact force on the robot the WBC asks of the left foot, z (0 in swing)",
+    ),
 ];
 
 /// Units: name and SI base-unit exponents (kg, m, s, rad).
-pub const UNITS: [(&str, [i32; 4]); 11] = [
+pub const UNITS: [(&str, [i32; 4]); 12] = [
     ("m", [0, 1, 0, 0]),
     ("m/s", [0, 1, -1, 0]),
     ("m/s2", [0, 1, -2, 0]),
@@ -330,6 +355,7 @@ pub const UNITS: [(&str, [i32; 4]); 11] = [
     ("s", [0, 0, 1, 0]),
     ("1/s", [0, 0, -1, 0]),
     ("1/s2", [0, 0, -2, 0]),
+    ("N", [1, 1, -2, 0]),
     ("N.m", [1, 2, -2, 0]),
     ("N/m", [1, 0, -2, 0]),
     ("N.s/m", [1, 0, -1, 0]),
@@ -416,7 +442,7 @@ impl Inputs {
 /// The outputs of the last tick.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Outputs {
-    /// 4 torques, phase, ks1, ks2, b1, b2, CoM x, z, vx, vz.
+    /// 4 torques, phase, ks1, ks2, b1, b2, CoM x, z, vx, vz, contact forces r x, z, l x, z.
     pub real: [f64; N_REAL_OUTPUTS],
     /// [`status_code`] of the core's status.
     pub status: i32,
@@ -439,8 +465,11 @@ impl Outputs {
         let [t0, t1, t2, t3] = a.torque;
         let [k1, k2, b1, b2] = d.spring;
         let [x, z, vx, vz] = d.com_estimate;
+        let [frx, frz, flx, flz] = d.contact_force;
         Self {
-            real: [t0, t1, t2, t3, d.phase, k1, k2, b1, b2, x, z, vx, vz],
+            real: [
+                t0, t1, t2, t3, d.phase, k1, k2, b1, b2, x, z, vx, vz, frx, frz, flx, flz,
+            ],
             status: status_code(a.status),
         }
     }

@@ -163,8 +163,9 @@ def test_cosimulation_matches_slipwalk_walk_for_2_s(fmu_path, cosim, tmp_path):
     worst = 0.0
     for k, row in enumerate(rows):
         assert abs(float(row["t"]) - r.t[k]) < 1e-4
-        ours = list(r.torque[k]) + [r.com[k][0], r.com[k][1], r.pitch[k]]
+        ours = list(r.torque[k]) + list(r.force[k]) + [r.com[k][0], r.com[k][1], r.pitch[k]]
         theirs = [float(row[c]) for c in ("tau_hip_r", "tau_knee_r", "tau_hip_l", "tau_knee_l",
+                                          "force_r_x", "force_r_z", "force_l_x", "force_l_z",
                                           "true_com_x", "true_com_z", "true_pitch")]
         worst = max(worst, max(abs(a - b) for a, b in zip(ours, theirs)))
     assert worst <= 1e-6, worst
