@@ -190,22 +190,13 @@ impl Config {
             field: "gait",
             message,
         })?;
-        let r = &self.gait.recovery;
-        check(
-            "gait.recovery",
-            r.speed_error > 0.0
-                && r.lowering_rate > 0.0
-                && r.lowering_rate.is_finite()
-                && r.min_hip_height > 0.0
-                && r.min_hip_height < r.leg_fraction
-                && r.leg_fraction <= 1.0,
-            || {
-                format!(
-                    "needs speed_error > 0, lowering_rate > 0 and 0 < min_hip_height < \
-                     leg_fraction <= 1, got {r:?}"
-                )
-            },
-        )?;
+        self.gait
+            .recovery
+            .validate()
+            .map_err(|message| ConfigError {
+                field: "gait.recovery",
+                message,
+            })?;
         check(
             "fault_damping",
             self.fault_damping.is_finite() && self.fault_damping >= 0.0,

@@ -126,7 +126,7 @@ impl Default for GaitParams {
 }
 
 impl GaitParams {
-    /// Checks every field but `recovery` ([`crate::Config::validate`] checks that): a NaN or
+    /// Checks every field but `recovery` ([`RecoveryParams::validate`]): a NaN or
     /// an out-of-range value would otherwise reach the tick, e.g. a `contact_debounce` of 0
     /// ends every swing without contact, a NaN `min_swing_fraction` never ends one.
     pub fn validate(&self) -> Result<(), String> {

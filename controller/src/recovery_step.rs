@@ -35,6 +35,26 @@ impl Default for RecoveryParams {
     }
 }
 
+impl RecoveryParams {
+    /// Checks the settings: a NaN or a hip above the usable leg would reach the tick's clamp.
+    pub fn validate(&self) -> Result<(), String> {
+        let ok = self.speed_error > 0.0
+            && self.lowering_rate > 0.0
+            && self.lowering_rate.is_finite()
+            && self.min_hip_height > 0.0
+            && self.min_hip_height < self.leg_fraction
+            && self.leg_fraction <= 1.0;
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "needs speed_error > 0, lowering_rate > 0 and 0 < min_hip_height < \
+                 leg_fraction <= 1, got {self:?}"
+            ))
+        }
+    }
+}
+
 /// The reach of a leg of `leg_length` under [`RecoveryParams`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reach {

@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use crate::parallel::parallel;
 use crate::scene::Scene;
 use crate::terrain::Terrain;
-use crate::walk::{self, TickRecord, WalkError, WalkOptions, WalkRun};
+use crate::walk::{self, TickRecord, WalkError, WalkOptions, WalkRun, stance_pairs};
 
 /// Touchdowns before the fall checked for a corner landing.
 pub const LAST_TOUCHDOWNS: usize = 3;
@@ -88,21 +88,15 @@ fn slid(ticks: &[TickRecord]) -> bool {
     let Some(end) = ticks.last().map(|t| t.time) else {
         return false;
     };
-    let last_second: Vec<&TickRecord> = ticks.iter().filter(|t| t.time >= end - 1.0).collect();
+    let last_second = &ticks[ticks.partition_point(|t| t.time < end - 1.0)..];
     let onset = last_second
         .iter()
         .find(|t| t.torque.iter().any(|tau| tau.abs() >= BIG_TORQUE))
         .map_or(end, |t| t.time);
-    last_second.windows(2).any(|w| {
-        let (a, b) = (&w[0], &w[1]);
-        let Some(foot) = b.diagnostics.stance else {
-            return false;
-        };
-        let same_stance =
-            a.diagnostics.stance == Some(foot) && a.diagnostics.step == b.diagnostics.step;
+    stance_pairs(last_second).any(|(a, b, foot)| {
         let (p, q) = (a.truth.feet[foot.index()], b.truth.feet[foot.index()]);
         let speed = (q[0] - p[0]).hypot(q[1] - p[1]) / (b.time - a.time);
-        same_stance && b.time >= onset - SLIDE_WINDOW && b.time <= onset && speed > SLIDE_SPEED
+        (onset - SLIDE_WINDOW..=onset).contains(&b.time) && speed > SLIDE_SPEED
     })
 }
 

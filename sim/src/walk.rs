@@ -169,6 +169,17 @@ pub struct TickRecord {
     pub touch: [f64; 2],
 }
 
+/// Consecutive ticks of one single-support stance (the same touchdown count) with its foot:
+/// the pairs a one-tick difference or delay needs.
+pub fn stance_pairs(
+    ticks: &[TickRecord],
+) -> impl Iterator<Item = (&TickRecord, &TickRecord, Foot)> {
+    ticks.windows(2).filter_map(|w| {
+        let foot = w[0].diagnostics.stance?;
+        (w[1].diagnostics.step == w[0].diagnostics.step).then_some((&w[0], &w[1], foot))
+    })
+}
+
 /// One touchdown handled by the walker.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepRecord {

@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::style::RGBColor;
 
 use crate::plot::{Panel, Series, panels_png};
-use crate::walk::{StepRecord, WalkRun};
+use crate::walk::{StepRecord, WalkRun, stance_pairs};
 
 const BLUE: RGBColor = RGBColor(31, 119, 180);
 const RED: RGBColor = RGBColor(214, 39, 40);
@@ -44,13 +44,7 @@ fn contact_figure(dir: &Path, run: &WalkRun) -> Result<(), String> {
     let config = run.summary.robot.config();
     let mu = config.robot.friction;
     let weight = config.slip.mass * config.slip.gravity;
-    let stance = || {
-        run.ticks.windows(2).filter_map(|w| {
-            let d = &w[0].diagnostics;
-            let foot = d.stance?.index();
-            (w[1].diagnostics.step == d.step).then_some((&w[0], &w[1], foot))
-        })
-    };
+    let stance = || stance_pairs(&run.ticks).map(|(now, next, foot)| (now, next, foot.index()));
     let mismatch = stance()
         .map(|(now, next, k)| {
             let asked = now.diagnostics.contact_force[2 * k + 1];

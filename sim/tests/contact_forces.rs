@@ -16,13 +16,8 @@ fn the_stance_force_is_the_one_mujoco_measures() {
     assert!(!run.summary.fell, "fell after {} steps", run.summary.steps);
     let mu = Config::paper().robot.friction;
     let mut errors = Vec::new();
-    for pair in run.ticks.windows(2) {
-        let (now, next) = (&pair[0].diagnostics, &pair[1]);
-        let Some(stance) = now.stance else { continue };
-        if next.diagnostics.step != now.step {
-            continue;
-        }
-        let f = &now.contact_force;
+    for (now, next, stance) in walk::stance_pairs(&run.ticks) {
+        let f = &now.diagnostics.contact_force;
         let (s, w) = (2 * stance.index(), 2 * stance.other().index());
         assert!(
             f[w].abs() < 1e-9 && f[w + 1].abs() < 1e-9,
