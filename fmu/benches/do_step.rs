@@ -1,4 +1,4 @@
-//! A 2 ms fmi2DoStep through the C ABI (set the 14 inputs, doStep, get the 13 Real outputs)
+//! A 2 ms fmi2DoStep through the C ABI (set the 14 inputs, doStep, get the 17 Real outputs)
 //! against the core's tick alone on the same inputs: the difference is the FMU's overhead.
 
 #[path = "../tests/common/mod.rs"]

@@ -9,7 +9,7 @@ use slipwalk_fmu::ffi_types::*;
 use std::sync::atomic::Ordering;
 
 /// `n` doSteps of 2 ms from `t`, with the input pose swaying; the outputs after each.
-fn run(c: Fmi2Component, t: &mut f64, n: usize) -> Vec<[f64; 13]> {
+fn run(c: Fmi2Component, t: &mut f64, n: usize) -> Vec<[f64; REAL_OUTPUTS.len()]> {
     (0..n)
         .map(|k| {
             let sway = 0.02 * ((*t + k as f64 * 1e-4) * 7.0).sin();

@@ -62,8 +62,10 @@ pub fn instantiate(callbacks: &Fmi2CallbackFunctions, name: &CStr) -> Fmi2Compon
 /// Value references of the 12 Real inputs and 2 Boolean inputs.
 pub const REAL_INPUTS: [u32; 12] = [15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26];
 pub const CONTACTS: [u32; 2] = [27, 28];
-/// The 13 Real outputs.
-pub const REAL_OUTPUTS: [u32; 13] = [29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41];
+/// The 17 Real outputs: 29–41, then (after the Integer `status`, 42) the contact forces 43–46.
+pub const REAL_OUTPUTS: [u32; 17] = [
+    29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 43, 44, 45, 46,
+];
 
 /// The walk_start keyframe of models/biped.xml, at rest on both feet, with a small offset.
 pub fn standing_inputs(offset: f64) -> [f64; 12] {
@@ -104,9 +106,10 @@ pub fn initialize(c: Fmi2Component) {
     assert_eq!(fmi2ExitInitializationMode(c), Fmi2Status::Ok);
 }
 
-pub fn outputs(c: Fmi2Component) -> [f64; 13] {
-    let mut out = [0.0; 13];
-    let status = unsafe { fmi2GetReal(c, REAL_OUTPUTS.as_ptr(), 13, out.as_mut_ptr()) };
+pub fn outputs(c: Fmi2Component) -> [f64; REAL_OUTPUTS.len()] {
+    let mut out = [0.0; REAL_OUTPUTS.len()];
+    let n = REAL_OUTPUTS.len();
+    let status = unsafe { fmi2GetReal(c, REAL_OUTPUTS.as_ptr(), n, out.as_mut_ptr()) };
     assert_eq!(status, Fmi2Status::Ok);
     out
 }
