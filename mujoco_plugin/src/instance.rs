@@ -58,7 +58,7 @@ impl Instance {
         self.last = Actuation::default();
         self.noise = self
             .noise_seed
-            .map(|seed| SensorNoise::new(seed, NoiseSigmas::for_weight(self.binding.weight)));
+            .map(|seed| SensorNoise::new(seed, NoiseSigmas::for_weight(self.binding.weight, 1.0)));
     }
 
     /// The controller's output of its last tick (zero torque, standing, before the first).

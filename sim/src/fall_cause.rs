@@ -146,6 +146,8 @@ pub struct FallsPlan {
     pub seeds: std::ops::RangeInclusive<u64>,
     pub speed: f64,
     pub duration: f64,
+    /// Factor on the noise's σ's ([`WalkOptions::noise_scale`]).
+    pub noise_scale: f64,
 }
 
 /// The falls of a plan.
@@ -170,6 +172,7 @@ pub fn run_falls(
                 speed: plan.speed,
                 duration: plan.duration,
                 noise: Some(seed),
+                noise_scale: plan.noise_scale,
                 ..WalkOptions::new(plan.scene.clone())
             };
             walk::run(&options).map(|run| {
@@ -215,11 +218,16 @@ impl FallsReport {
         let p = &self.plan;
         let runs = p.seeds.clone().count();
         let mut out = format!(
-            "# Falls: {}, noise seeds {}–{}, {} m/s, {} s\n\n{} of {runs} walk the {} s; {} fall.\n\n\
+            "# Falls: {}, noise seeds {}–{}{}, {} m/s, {} s\n\n{} of {runs} walk the {} s; {} fall.\n\n\
              | where (last foothold) | falls | corner | slide | other |\n|---|---|---|---|---|\n",
             p.scene.name,
             p.seeds.start(),
             p.seeds.end(),
+            if p.noise_scale == 1.0 {
+                String::new()
+            } else {
+                format!(" (σ × {})", p.noise_scale)
+            },
             p.speed,
             p.duration,
             runs - self.falls.len(),

@@ -67,6 +67,10 @@ enum Command {
         /// 1 % of the robot's weight (before the 5 %-of-weight contact threshold).
         #[arg(long, value_name = "SEED")]
         noise: Option<u64>,
+        /// Factor on every σ of --noise (in process only): 0.01 perturbs the run without
+        /// being noise to speak of.
+        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        noise_scale: f64,
         /// Whole-body QP backend: active-set | clarabel.
         #[arg(long, default_value = "active-set")]
         qp: QpBackend,
@@ -111,6 +115,9 @@ enum Command {
         /// Simulated time per run (s).
         #[arg(long, default_value_t = 20.0)]
         duration: f64,
+        /// Factor on every σ of the noise (the table of `walk --noise`).
+        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        noise_scale: f64,
         /// Output directory.
         #[arg(long, default_value = "out/falls")]
         out: PathBuf,
@@ -138,8 +145,9 @@ fn main() -> ExitCode {
             first,
             speed,
             duration,
+            noise_scale,
             out,
-        } => falls(&scene, first, seeds, speed, duration, &out),
+        } => falls(&scene, first, seeds, speed, duration, noise_scale, &out),
         Command::Walk {
             scene,
             robot,
@@ -147,6 +155,7 @@ fn main() -> ExitCode {
             duration,
             push,
             noise,
+            noise_scale,
             qp,
             ground_truth,
             out,
@@ -168,6 +177,7 @@ fn main() -> ExitCode {
                     duration,
                     pushes: push,
                     noise,
+                    noise_scale,
                     qp,
                     progress: true,
                     video: video.then_some(video_size),
@@ -234,6 +244,7 @@ fn falls(
     seeds: u64,
     speed: f64,
     duration: f64,
+    noise_scale: f64,
     out: &Path,
 ) -> Result<(), String> {
     if seeds == 0 {
@@ -244,6 +255,7 @@ fn falls(
         seeds: first..=first.saturating_add(seeds - 1),
         speed,
         duration,
+        noise_scale,
     };
     let report = fall_cause::run_falls(&plan, |done, total| {
         eprint!("\rslipwalk falls: {done}/{total} runs");

@@ -31,14 +31,14 @@ pub struct NoiseSigmas {
 }
 
 impl NoiseSigmas {
-    /// The table above, for a robot of `weight` newtons.
-    pub fn for_weight(weight: f64) -> Self {
+    /// The table above for a robot of `weight` newtons, every σ times `scale`.
+    pub fn for_weight(weight: f64, scale: f64) -> Self {
         Self {
-            joint_vel: 0.05,
-            pitch: 0.005,
-            pitch_rate: 0.02,
-            accel: 0.1,
-            touch: 0.01 * weight,
+            joint_vel: scale * 0.05,
+            pitch: scale * 0.005,
+            pitch_rate: scale * 0.02,
+            accel: scale * 0.1,
+            touch: scale * 0.01 * weight,
         }
     }
 }
@@ -85,7 +85,7 @@ mod tests {
     use super::*;
 
     fn noisy(seed: u64, n: usize) -> Vec<Measurement> {
-        let mut noise = SensorNoise::new(seed, NoiseSigmas::for_weight(48.0));
+        let mut noise = SensorNoise::new(seed, NoiseSigmas::for_weight(48.0, 1.0));
         (0..n)
             .map(|_| {
                 let mut m = Measurement::default();
@@ -109,7 +109,7 @@ mod tests {
             let mean = samples.iter().map(f).sum::<f64>() / n;
             (samples.iter().map(|m| (f(m) - mean).powi(2)).sum::<f64>() / n).sqrt()
         };
-        let s = NoiseSigmas::for_weight(48.0);
+        let s = NoiseSigmas::for_weight(48.0, 1.0);
         let close = |got: f64, want: f64| (got / want - 1.0).abs() < 0.03;
         assert!(close(std(&|m| m.joint_vel[2]), s.joint_vel));
         assert!(close(std(&|m| m.pitch), s.pitch));

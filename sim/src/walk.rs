@@ -63,6 +63,8 @@ pub struct WalkOptions {
     pub pushes: Vec<Push>,
     /// Seed of the sensor noise; `None`: exact sensors.
     pub noise: Option<u64>,
+    /// Factor on every σ of [`NoiseSigmas::for_weight`] (1: the table's), in process only.
+    pub noise_scale: f64,
     pub qp: QpBackend,
     /// Show a progress bar on stderr for runs longer than a few seconds.
     pub progress: bool,
@@ -81,6 +83,7 @@ impl WalkOptions {
             duration: 20.0,
             pushes: Vec::new(),
             noise: None,
+            noise_scale: 1.0,
             qp: QpBackend::default(),
             progress: false,
             video: None,
@@ -226,6 +229,11 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
     if !options.speed.is_finite() {
         return Err(WalkError::Options("--speed must be finite".into()));
     }
+    if !(options.noise_scale.is_finite() && options.noise_scale >= 0.0) {
+        return Err(WalkError::Options(
+            "--noise-scale must be finite and >= 0".into(),
+        ));
+    }
     Ok(())
 }
 
@@ -309,6 +317,11 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
         Some(format!(
             "--noise {:?} but the plugin's noise is {noise:?}",
             options.noise
+        ))
+    } else if options.noise_scale != 1.0 {
+        Some(format!(
+            "--noise-scale {} but the plugin's noise has the σ's of the table",
+            options.noise_scale
         ))
     } else if qp_value != options.qp {
         Some(format!(
@@ -424,7 +437,7 @@ where
         qp: options.qp,
     };
     let mut drive = make(&setup, &model)?;
-    let sigmas = NoiseSigmas::for_weight(weight);
+    let sigmas = NoiseSigmas::for_weight(weight, options.noise_scale);
     let mut noise = options.noise.map(|seed| SensorNoise::new(seed, sigmas));
 
     let mut data = model.make_data();

@@ -1,7 +1,7 @@
 //! `slipwalk falls` against independent runs: it reports exactly the seeds that fall, each
 //! once, and its counts add up.
 
-use slipwalk_sim::fall_cause::{FallsPlan, run_falls};
+use slipwalk_sim::fall_cause::{FallsPlan, FallsReport, run_falls};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions};
 
@@ -13,6 +13,7 @@ fn the_report_lists_the_seeds_that_fall() {
         seeds: 1..=12,
         speed: 0.3,
         duration: 20.0,
+        noise_scale: 1.0,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
     let fell: Vec<u64> = plan
@@ -49,4 +50,22 @@ fn the_report_lists_the_seeds_that_fall() {
             "{md}"
         );
     }
+    assert!(
+        md.starts_with("# Falls: course, noise seeds 1–12, 0.3 m/s"),
+        "{md}"
+    );
+    // A scaled noise says so in the title.
+    let scaled = FallsReport {
+        plan: FallsPlan {
+            noise_scale: 0.1,
+            ..plan
+        },
+        falls: Vec::new(),
+    };
+    let md = scaled.markdown();
+    assert!(
+        md.starts_with("# Falls: course, noise seeds 1–12 (σ × 0.1), 0.3 m/s"),
+        "{md}"
+    );
+    assert!(md.contains("12 of 12 walk"), "{md}");
 }

@@ -8,7 +8,7 @@ use slipwalk::{Actuation, Sensors, Status};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::scene::{self, Scene};
 use slipwalk_sim::sensor_map::{self, JOINTS, SensorMap};
-use slipwalk_sim::walk::{self, WalkError, WalkOptions, WalkRun};
+use slipwalk_sim::walk::{self, Driver, WalkError, WalkOptions, WalkRun};
 use slipwalk_sim::walk_report;
 use slipwalk_sim::walker::Walker;
 use slipwalk_tests::Rng;
@@ -254,14 +254,16 @@ fn push_applies_its_impulse_in_its_window() {
 
 #[test]
 fn noise_is_deterministic_per_seed() {
-    let noisy = |seed| {
+    let scaled = |seed, noise_scale| {
         let options = WalkOptions {
             duration: 0.2,
             noise: seed,
+            noise_scale,
             ..WalkOptions::new(scene::resolve("flat").unwrap())
         };
         run_limp(&options).1
     };
+    let noisy = |seed| scaled(seed, 1.0);
     let (a, b, c, exact) = (noisy(Some(3)), noisy(Some(3)), noisy(Some(4)), noisy(None));
     assert_eq!(a, b);
     assert_ne!(a, c);
@@ -277,6 +279,51 @@ fn noise_is_deterministic_per_seed() {
             .zip(&exact)
             .any(|(n, e)| n.joint_vel != e.joint_vel)
     );
+    // --noise-scale scales every deviation from the exact sensors (the limp robot moves the
+    // same whatever it reads).
+    let half = scaled(Some(3), 0.5);
+    for ((h, n), e) in half.iter().zip(&a).zip(&exact) {
+        let pairs = (0..4)
+            .map(|j| {
+                (
+                    h.joint_vel[j] - e.joint_vel[j],
+                    n.joint_vel[j] - e.joint_vel[j],
+                )
+            })
+            .chain([
+                (h.imu_pitch - e.imu_pitch, n.imu_pitch - e.imu_pitch),
+                (
+                    h.imu_accel[1] - e.imu_accel[1],
+                    n.imu_accel[1] - e.imu_accel[1],
+                ),
+            ]);
+        for (got, full) in pairs {
+            assert!((got - 0.5 * full).abs() < 1e-9, "{got} vs {full}");
+        }
+    }
+}
+
+#[test]
+fn noise_scale_is_checked() {
+    let course = scene::resolve("course").unwrap();
+    let negative = WalkOptions {
+        noise: Some(1),
+        noise_scale: -1.0,
+        duration: 0.1,
+        ..WalkOptions::new(course.clone())
+    };
+    let (run, _) = run_limp(&negative);
+    let message = run.unwrap_err().to_string();
+    assert!(message.contains("--noise-scale"), "{message}");
+    // The plugin draws its own noise with the table's σ's.
+    let plugin = WalkOptions {
+        driver: Driver::Plugin,
+        noise_scale: 0.5,
+        duration: 0.1,
+        ..WalkOptions::new(course)
+    };
+    let message = walk::run(&plugin).unwrap_err().to_string();
+    assert!(message.contains("--noise-scale 0.5"), "{message}");
 }
 
 #[test]
