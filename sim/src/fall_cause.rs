@@ -1,5 +1,6 @@
-//! `slipwalk falls`: walks a scene with `--noise` seeds and says where and how each fall began,
-//! from MuJoCo's true state (the README's noise-row figures).
+//! `slipwalk falls`: walks a scene with `--noise` seeds (or, with exact sensors, from start
+//! positions shifted along x) and says where and how each fall began, from MuJoCo's true state
+//! (the README's noise-row figures).
 //!
 //! - **Where**: the box of a corner landing, else the terrain feature under the last foothold
 //!   ([`Terrain::under`]; under the CoM if the walk never stepped).
@@ -65,7 +66,8 @@ impl Cause {
 /// One fall.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fall {
-    pub seed: u64,
+    /// The run's id in its [`Runs`]: the noise seed, or the shift's k.
+    pub run: u64,
     /// When it was detected, s.
     pub time: f64,
     /// True CoM x then, m.
@@ -100,9 +102,9 @@ fn slid(ticks: &[TickRecord]) -> bool {
     })
 }
 
-/// Where and how `run` (of noise `seed`) fell; `None` if it walked. `foot_radius` is the
-/// robot's foot sphere, m.
-pub fn classify(seed: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -> Option<Fall> {
+/// Where and how `run` (the run `id` of its [`Runs`]) fell; `None` if it walked.
+/// `foot_radius` is the robot's foot sphere, m.
+pub fn classify(id: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -> Option<Fall> {
     if !run.summary.fell {
         return None;
     }
@@ -131,7 +133,7 @@ pub fn classify(seed: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -
         }
     };
     Some(Fall {
-        seed,
+        run: id,
         time: last.time,
         x: last.truth.com[0],
         feature,
@@ -139,15 +141,89 @@ pub fn classify(seed: u64, run: &WalkRun, terrain: &Terrain, foot_radius: f64) -
     })
 }
 
+/// What differs between the runs of a plan.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Runs {
+    /// Noise seeds, every σ times `scale` ([`WalkOptions::noise_scale`]).
+    Noise {
+        seeds: std::ops::RangeInclusive<u64>,
+        scale: f64,
+    },
+    /// Exact sensors, the robot's start moved along x by k·`step` m for k = 0..`count`
+    /// ([`WalkOptions::start_shift`]): `count` · `step` of one step length samples every phase
+    /// of the gait against the terrain.
+    Shifts { count: u64, step: f64 },
+}
+
+impl Runs {
+    /// The runs' ids: the seeds, or k.
+    pub fn ids(&self) -> Vec<u64> {
+        match self {
+            Runs::Noise { seeds, .. } => seeds.clone().collect(),
+            Runs::Shifts { count, .. } => (0..*count).collect(),
+        }
+    }
+
+    /// `base` changed for the run `id`.
+    pub fn options(&self, id: u64, base: WalkOptions) -> WalkOptions {
+        match *self {
+            Runs::Noise { scale, .. } => WalkOptions {
+                noise: Some(id),
+                noise_scale: scale,
+                ..base
+            },
+            Runs::Shifts { step, .. } => WalkOptions {
+                start_shift: id as f64 * step,
+                ..base
+            },
+        }
+    }
+
+    /// The report title's words for the runs.
+    fn describe(&self) -> String {
+        match self {
+            Runs::Noise { seeds, scale } if *scale == 1.0 => {
+                format!("noise seeds {}–{}", seeds.start(), seeds.end())
+            }
+            Runs::Noise { seeds, scale } => {
+                format!(
+                    "noise seeds {}–{} (σ × {scale})",
+                    seeds.start(),
+                    seeds.end()
+                )
+            }
+            Runs::Shifts { count, step } => format!(
+                "exact sensors, start shifted by 0–{} mm in steps of {} mm",
+                1e3 * (count.saturating_sub(1)) as f64 * step,
+                1e3 * step
+            ),
+        }
+    }
+
+    /// The fall table's column naming the run.
+    fn column(&self) -> &'static str {
+        match self {
+            Runs::Noise { .. } => "seed",
+            Runs::Shifts { .. } => "shift (mm)",
+        }
+    }
+
+    /// The run `id` in that column.
+    fn label(&self, id: u64) -> String {
+        match self {
+            Runs::Noise { .. } => id.to_string(),
+            Runs::Shifts { step, .. } => format!("{}", 1e3 * id as f64 * step),
+        }
+    }
+}
+
 /// What `slipwalk falls` runs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FallsPlan {
     pub scene: Scene,
-    pub seeds: std::ops::RangeInclusive<u64>,
+    pub runs: Runs,
     pub speed: f64,
     pub duration: f64,
-    /// Factor on the noise's σ's ([`WalkOptions::noise_scale`]).
-    pub noise_scale: f64,
 }
 
 /// The falls of a plan.
@@ -157,27 +233,25 @@ pub struct FallsReport {
     pub falls: Vec<Fall>,
 }
 
-/// Walks every seed of `plan` in process; `progress(done, total)` after each run.
+/// Walks every run of `plan` in process; `progress(done, total)` after each run.
 pub fn run_falls(
     plan: &FallsPlan,
     progress: impl Fn(usize, usize) + Sync,
 ) -> Result<FallsReport, WalkError> {
     let model = walk::load_model(&plan.scene.path, walk::Driver::InProcess)?;
     let terrain = Terrain::new(&model);
-    let seeds: Vec<u64> = plan.seeds.clone().collect();
+    let ids = plan.runs.ids();
     let results = parallel(
-        &seeds,
-        |&seed| {
-            let options = WalkOptions {
+        &ids,
+        |&id| {
+            let base = WalkOptions {
                 speed: plan.speed,
                 duration: plan.duration,
-                noise: Some(seed),
-                noise_scale: plan.noise_scale,
                 ..WalkOptions::new(plan.scene.clone())
             };
-            walk::run(&options).map(|run| {
+            walk::run(&plan.runs.options(id, base)).map(|run| {
                 let radius = run.summary.robot.config().robot.foot_radius;
-                classify(seed, &run, &terrain, radius)
+                classify(id, &run, &terrain, radius)
             })
         },
         progress,
@@ -216,18 +290,12 @@ impl FallsReport {
     /// The report as Markdown: the counts, then one row per fall.
     pub fn markdown(&self) -> String {
         let p = &self.plan;
-        let runs = p.seeds.clone().count();
+        let runs = p.runs.ids().len();
         let mut out = format!(
-            "# Falls: {}, noise seeds {}–{}{}, {} m/s, {} s\n\n{} of {runs} walk the {} s; {} fall.\n\n\
+            "# Falls: {}, {}, {} m/s, {} s\n\n{} of {runs} walk the {} s; {} fall.\n\n\
              | where (last foothold) | falls | corner | slide | other |\n|---|---|---|---|---|\n",
             p.scene.name,
-            p.seeds.start(),
-            p.seeds.end(),
-            if p.noise_scale == 1.0 {
-                String::new()
-            } else {
-                format!(" (σ × {})", p.noise_scale)
-            },
+            p.runs.describe(),
             p.speed,
             p.duration,
             runs - self.falls.len(),
@@ -245,14 +313,18 @@ impl FallsReport {
         out.push_str(
             "\ncorner: a foot centre within the sphere's radius past a flat box's top edge at one \
              of the last 3 touchdowns; slide: the stance foot faster than 1 m/s within 0.2 s \
-             before the first torque ≥ 60 N·m.\n\n| seed | t (s) | CoM x (m) | where | how |\n\
-             |---|---|---|---|---|\n",
+             before the first torque ≥ 60 N·m.\n\n",
+        );
+        let _ = writeln!(
+            out,
+            "| {} | t (s) | CoM x (m) | where | how |\n|---|---|---|---|---|",
+            p.runs.column()
         );
         for f in &self.falls {
             let _ = writeln!(
                 out,
                 "| {} | {:.2} | {:.2} | {} | {} |",
-                f.seed,
+                p.runs.label(f.run),
                 f.time,
                 f.x,
                 f.feature,

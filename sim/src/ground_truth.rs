@@ -48,6 +48,12 @@ impl GroundTruth {
         })
     }
 
+    /// Moves the whole robot by `dx` m along x (its floating base's `x` joint); call
+    /// `mj_forward` after.
+    pub fn shift_x<M: ModelType>(&self, data: &mut MjData<M>, dx: f64) {
+        data.qpos_mut()[self.base[0]] += dx;
+    }
+
     /// The body pushes act on (`torso`).
     pub fn torso_body(&self) -> usize {
         self.torso_body

@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use plotters::style::RGBColor;
 use slipwalk::hqp::QpBackend;
+use slipwalk_sim::fall_cause::Runs;
 use slipwalk_sim::plot::{Panel, Series, panels_png};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::robot_preset::Robot;
@@ -71,6 +72,15 @@ enum Command {
         /// being noise to speak of.
         #[arg(long, default_value_t = 1.0, value_name = "K")]
         noise_scale: f64,
+        /// Start the robot this far (m) along x from the scene's walk_start pose, the terrain
+        /// where it is (as `falls --shifts`).
+        #[arg(
+            long,
+            default_value_t = 0.0,
+            value_name = "M",
+            allow_hyphen_values = true
+        )]
+        start_shift: f64,
         /// Whole-body QP backend: active-set | clarabel.
         #[arg(long, default_value = "active-set")]
         qp: QpBackend,
@@ -118,6 +128,18 @@ enum Command {
         /// Factor on every σ of the noise (the table of `walk --noise`).
         #[arg(long, default_value_t = 1.0, value_name = "K")]
         noise_scale: f64,
+        /// Instead of noise seeds: N runs with exact sensors, the robot's start shifted along
+        /// x by 0, STEP, …, (N − 1)·STEP (`--shift-step`).
+        #[arg(long, value_name = "N", conflicts_with_all = ["seeds", "first", "noise_scale"])]
+        shifts: Option<u64>,
+        /// Step of `--shifts`, m.
+        #[arg(
+            long,
+            default_value_t = 0.002,
+            value_name = "STEP",
+            requires = "shifts"
+        )]
+        shift_step: f64,
         /// Output directory.
         #[arg(long, default_value = "out/falls")]
         out: PathBuf,
@@ -146,8 +168,23 @@ fn main() -> ExitCode {
             speed,
             duration,
             noise_scale,
+            shifts,
+            shift_step,
             out,
-        } => falls(&scene, first, seeds, speed, duration, noise_scale, &out),
+        } => {
+            let runs = match shifts {
+                Some(count) => Ok(Runs::Shifts {
+                    count,
+                    step: shift_step,
+                }),
+                None if seeds == 0 => Err("--seeds must be at least 1".to_owned()),
+                None => Ok(Runs::Noise {
+                    seeds: first..=first.saturating_add(seeds - 1),
+                    scale: noise_scale,
+                }),
+            };
+            runs.and_then(|runs| falls(&scene, runs, speed, duration, &out))
+        }
         Command::Walk {
             scene,
             robot,
@@ -156,6 +193,7 @@ fn main() -> ExitCode {
             push,
             noise,
             noise_scale,
+            start_shift,
             qp,
             ground_truth,
             out,
@@ -178,6 +216,7 @@ fn main() -> ExitCode {
                     pushes: push,
                     noise,
                     noise_scale,
+                    start_shift,
                     qp,
                     progress: true,
                     video: video.then_some(video_size),
@@ -238,24 +277,19 @@ fn margins(seeds: u64, out: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn falls(
-    scene: &str,
-    first: u64,
-    seeds: u64,
-    speed: f64,
-    duration: f64,
-    noise_scale: f64,
-    out: &Path,
-) -> Result<(), String> {
-    if seeds == 0 {
-        return Err("--seeds must be at least 1".into());
+fn falls(scene: &str, runs: Runs, speed: f64, duration: f64, out: &Path) -> Result<(), String> {
+    match runs {
+        Runs::Shifts { count: 0, .. } => return Err("--shifts must be at least 1".into()),
+        Runs::Shifts { step, .. } if !step.is_finite() => {
+            return Err("--shift-step must be finite".into());
+        }
+        _ => {}
     }
     let plan = fall_cause::FallsPlan {
         scene: scene::resolve(scene).map_err(|e| e.to_string())?,
-        seeds: first..=first.saturating_add(seeds - 1),
+        runs,
         speed,
         duration,
-        noise_scale,
     };
     let report = fall_cause::run_falls(&plan, |done, total| {
         eprint!("\rslipwalk falls: {done}/{total} runs");

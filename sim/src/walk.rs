@@ -65,6 +65,9 @@ pub struct WalkOptions {
     pub noise: Option<u64>,
     /// Factor on every σ of [`NoiseSigmas::for_weight`] (1: the table's), in process only.
     pub noise_scale: f64,
+    /// The robot starts this far (m) along x from the scene's `walk_start` keyframe; the
+    /// terrain stays where it is.
+    pub start_shift: f64,
     pub qp: QpBackend,
     /// Show a progress bar on stderr for runs longer than a few seconds.
     pub progress: bool,
@@ -84,6 +87,7 @@ impl WalkOptions {
             pushes: Vec::new(),
             noise: None,
             noise_scale: 1.0,
+            start_shift: 0.0,
             qp: QpBackend::default(),
             progress: false,
             video: None,
@@ -233,6 +237,9 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
         return Err(WalkError::Options(
             "--noise-scale must be finite and >= 0".into(),
         ));
+    }
+    if !options.start_shift.is_finite() {
+        return Err(WalkError::Options("--start-shift must be finite".into()));
     }
     Ok(())
 }
@@ -443,6 +450,7 @@ where
     let mut data = model.make_data();
     data.reset_keyframe(start_pose)
         .map_err(|e| WalkError::Options(e.to_string()))?;
+    truth.shift_x(&mut data, options.start_shift);
     data.forward();
     let start = truth.read(&mut data);
     let falls = FallDetector::new(&start);

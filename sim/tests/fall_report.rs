@@ -1,7 +1,7 @@
 //! `slipwalk falls` against independent runs: it reports exactly the seeds that fall, each
 //! once, and its counts add up.
 
-use slipwalk_sim::fall_cause::{FallsPlan, FallsReport, run_falls};
+use slipwalk_sim::fall_cause::{FallsPlan, FallsReport, Runs, run_falls};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions};
 
@@ -10,15 +10,15 @@ fn the_report_lists_the_seeds_that_fall() {
     let course = scene::resolve("course").unwrap();
     let plan = FallsPlan {
         scene: course.clone(),
-        seeds: 1..=12,
+        runs: Runs::Noise {
+            seeds: 1..=12,
+            scale: 1.0,
+        },
         speed: 0.3,
         duration: 20.0,
-        noise_scale: 1.0,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
-    let fell: Vec<u64> = plan
-        .seeds
-        .clone()
+    let fell: Vec<u64> = (1..=12)
         .filter(|&seed| {
             let options = WalkOptions {
                 noise: Some(seed),
@@ -27,7 +27,7 @@ fn the_report_lists_the_seeds_that_fall() {
             walk::run(&options).unwrap().summary.fell
         })
         .collect();
-    let reported: Vec<u64> = report.falls.iter().map(|f| f.seed).collect();
+    let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
     assert_eq!(reported, fell);
     assert!(
         !fell.is_empty(),
@@ -46,7 +46,7 @@ fn the_report_lists_the_seeds_that_fall() {
     );
     for f in &report.falls {
         assert!(
-            md.contains(&format!("| {} | {:.2} |", f.seed, f.time)),
+            md.contains(&format!("| {} | {:.2} |", f.run, f.time)),
             "{md}"
         );
     }
@@ -57,7 +57,10 @@ fn the_report_lists_the_seeds_that_fall() {
     // A scaled noise says so in the title.
     let scaled = FallsReport {
         plan: FallsPlan {
-            noise_scale: 0.1,
+            runs: Runs::Noise {
+                seeds: 1..=12,
+                scale: 0.1,
+            },
             ..plan
         },
         falls: Vec::new(),
@@ -68,4 +71,43 @@ fn the_report_lists_the_seeds_that_fall() {
         "{md}"
     );
     assert!(md.contains("12 of 12 walk"), "{md}");
+}
+
+#[test]
+fn the_report_lists_the_start_shifts_that_fall() {
+    let course = scene::resolve("course").unwrap();
+    // 0, 22 and 44 mm: the 22 mm start lands on the second stair's corner at 3.25 s.
+    let runs = Runs::Shifts {
+        count: 3,
+        step: 0.022,
+    };
+    let plan = FallsPlan {
+        scene: course.clone(),
+        runs: runs.clone(),
+        speed: 0.3,
+        duration: 5.0,
+    };
+    let report = run_falls(&plan, |_, _| {}).unwrap();
+    let fell: Vec<u64> = (0..3)
+        .filter(|&k| {
+            let options = WalkOptions {
+                duration: 5.0,
+                start_shift: 0.022 * k as f64,
+                ..WalkOptions::new(course.clone())
+            };
+            walk::run(&options).unwrap().summary.fell
+        })
+        .collect();
+    let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
+    assert_eq!(reported, fell);
+    assert!(fell.contains(&1), "the 22 mm start walked: {fell:?}");
+    let md = report.markdown();
+    assert!(
+        md.starts_with(
+            "# Falls: course, exact sensors, start shifted by 0–44 mm in steps of 22 mm"
+        ),
+        "{md}"
+    );
+    assert!(md.contains("| shift (mm) | t (s) |"), "{md}");
+    assert!(md.contains("| 22 | "), "{md}");
 }

@@ -304,6 +304,42 @@ fn noise_is_deterministic_per_seed() {
 }
 
 #[test]
+fn start_shift_moves_the_robot_not_what_it_senses() {
+    let run = |start_shift| {
+        let options = WalkOptions {
+            duration: 0.2,
+            start_shift,
+            ..WalkOptions::new(scene::resolve("flat").unwrap())
+        };
+        let (run, seen) = run_limp(&options);
+        (run.unwrap(), seen)
+    };
+    let ((home, home_seen), (shifted, shifted_seen)) = (run(0.0), run(0.05));
+    // On flat ground the shifted robot starts to fall the same way, 5 cm further on (until
+    // the rounding of the positions tells the contacts' chatter apart).
+    let start = home.ticks.iter().zip(&shifted.ticks).take(10);
+    for (k, ((a, b), (s, t))) in start.zip(home_seen.iter().zip(&shifted_seen)).enumerate() {
+        assert!(
+            (b.truth.com[0] - a.truth.com[0] - 0.05).abs() < 1e-9,
+            "tick {k}"
+        );
+        assert!(
+            (b.truth.feet[0][0] - a.truth.feet[0][0] - 0.05).abs() < 1e-9,
+            "tick {k}"
+        );
+        assert!((a.truth.com[1] - b.truth.com[1]).abs() < 1e-9, "tick {k}");
+        let same = (0..4).all(|j| (s.joint_vel[j] - t.joint_vel[j]).abs() < 1e-6);
+        assert!(same && s.contact == t.contact, "tick {k}: {s:?} vs {t:?}");
+    }
+    let bad = WalkOptions {
+        start_shift: f64::NAN,
+        ..WalkOptions::new(scene::resolve("flat").unwrap())
+    };
+    let message = run_limp(&bad).0.unwrap_err().to_string();
+    assert!(message.contains("--start-shift"), "{message}");
+}
+
+#[test]
 fn noise_scale_is_checked() {
     let course = scene::resolve("course").unwrap();
     let negative = WalkOptions {
