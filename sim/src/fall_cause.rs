@@ -200,19 +200,19 @@ impl Runs {
         }
     }
 
-    /// The fall table's column naming the run.
-    fn column(&self) -> &'static str {
+    /// What names a run: "seed" or "shift (mm)".
+    pub fn column(&self) -> &'static str {
         match self {
             Runs::Noise { .. } => "seed",
             Runs::Shifts { .. } => "shift (mm)",
         }
     }
 
-    /// The run `id` in that column.
-    fn label(&self, id: u64) -> String {
+    /// The run `id` in the unit of [`Runs::column`].
+    pub fn value(&self, id: u64) -> f64 {
         match self {
-            Runs::Noise { .. } => id.to_string(),
-            Runs::Shifts { step, .. } => format!("{}", 1e3 * id as f64 * step),
+            Runs::Noise { .. } => id as f64,
+            Runs::Shifts { step, .. } => 1e3 * id as f64 * step,
         }
     }
 }
@@ -230,6 +230,8 @@ pub struct FallsPlan {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FallsReport {
     pub plan: FallsPlan,
+    /// Every run's id and its true CoM x at the end (the fall's, or after the duration), m.
+    pub ends: Vec<(u64, f64)>,
     pub falls: Vec<Fall>,
 }
 
@@ -251,20 +253,21 @@ pub fn run_falls(
             };
             walk::run(&plan.runs.options(id, base)).map(|run| {
                 let radius = run.summary.robot.config().robot.foot_radius;
-                classify(id, &run, &terrain, radius)
+                let end = run.ticks.last().map_or(f64::NAN, |t| t.truth.com[0]);
+                ((id, end), classify(id, &run, &terrain, radius))
             })
         },
         progress,
     );
-    let falls = results
+    let (ends, falls): (Vec<_>, Vec<_>) = results
         .into_iter()
         .collect::<Result<Vec<_>, _>>()?
         .into_iter()
-        .flatten()
-        .collect();
+        .unzip();
     Ok(FallsReport {
         plan: plan.clone(),
-        falls,
+        ends,
+        falls: falls.into_iter().flatten().collect(),
     })
 }
 
@@ -324,7 +327,7 @@ impl FallsReport {
             let _ = writeln!(
                 out,
                 "| {} | {:.2} | {:.2} | {} | {} |",
-                p.runs.label(f.run),
+                p.runs.value(f.run),
                 f.time,
                 f.x,
                 f.feature,

@@ -4,6 +4,7 @@ pub mod actuator_map;
 pub mod csv;
 pub mod fall;
 pub mod fall_cause;
+pub mod falls_figure;
 pub mod frame_overlay;
 pub mod gif_writer;
 pub mod ground_truth;

@@ -7,13 +7,13 @@ use clap::{Parser, Subcommand};
 use plotters::style::RGBColor;
 use slipwalk::hqp::QpBackend;
 use slipwalk_sim::fall_cause::Runs;
-use slipwalk_sim::plot::{Panel, Series, panels_png};
+use slipwalk_sim::plot::{Panel, Series, Style, panels_png};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
 use slipwalk_sim::walk_video::VideoSettings;
-use slipwalk_sim::{csv, fall_cause, margins, scene, stats, walk_report};
+use slipwalk_sim::{csv, fall_cause, falls_figure, margins, scene, stats, walk_report};
 
 #[derive(Parser)]
 #[command(
@@ -106,9 +106,10 @@ enum Command {
         video_size: VideoSettings,
     },
     /// Where and how the walk falls with sensor noise: walks the scene with noise seeds
-    /// FIRST..FIRST+SEEDS-1 (in process) and classifies each fall from MuJoCo's true state
-    /// (the terrain under the CoM; a foot landing on a box corner, a sliding stance foot, or
-    /// other). Writes DIR/falls.md.
+    /// FIRST..FIRST+SEEDS-1 (or, with --shifts, from shifted starts with exact sensors; in
+    /// process) and classifies each fall from MuJoCo's true state (the terrain under the CoM; a
+    /// foot landing on a box corner, a sliding stance foot, or other). Writes DIR/falls.md and
+    /// DIR/falls.png (where each run ended; the falls per 10 cm of the course).
     Falls {
         /// A scene name in models/scenes or a path to an MJCF file.
         #[arg(long, default_value = "course")]
@@ -299,8 +300,9 @@ fn falls(scene: &str, runs: Runs, speed: f64, duration: f64, out: &Path) -> Resu
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let text = report.markdown();
     write(&out.join("falls.md"), &text)?;
+    falls_figure::write(&report, &out.join("falls.png"))?;
     println!("{text}");
-    println!("wrote {}/falls.md", out.display());
+    println!("wrote {}/{{falls.md, falls.png}}", out.display());
     Ok(())
 }
 
@@ -358,7 +360,7 @@ fn fig4(path: &Path, run: &SlipRun) -> Result<(), String> {
         name,
         points,
         color,
-        markers: true,
+        style: Style::LineAndMarkers,
     };
     let panels = [
         Panel {

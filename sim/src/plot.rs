@@ -7,13 +7,21 @@ use plotters::prelude::*;
 /// Series with more points than this are drawn 1 px wide.
 const DENSE: usize = 2000;
 
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    Line,
+    LineAndMarkers,
+    /// A scatter.
+    Markers,
+}
+
 /// One line (or markers) on a panel.
 pub struct Series<'a> {
     pub name: &'a str,
     pub points: Vec<(f64, f64)>,
     pub color: RGBColor,
-    /// Draw markers as well as the line.
-    pub markers: bool,
+    pub style: Style,
 }
 
 /// One panel.
@@ -68,17 +76,19 @@ pub fn panels_png(
             // A 2-px polyline's miter joins overshoot far past the data at the spikes of a
             // per-tick series; dense series are drawn 1 px wide.
             let width = if s.points.len() > DENSE { 1 } else { 2 };
+            let line = if s.style == Style::Markers {
+                Vec::new()
+            } else {
+                s.points.clone()
+            };
             chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().copied(),
-                    color.stroke_width(width),
-                ))
+                .draw_series(LineSeries::new(line, color.stroke_width(width)))
                 .map_err(|e| e.to_string())?
                 .label(s.name)
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 18, y)], color.stroke_width(2))
                 });
-            if s.markers {
+            if s.style != Style::Line {
                 chart
                     .draw_series(s.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
                     .map_err(|e| e.to_string())?;

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use plotters::style::RGBColor;
 
-use crate::plot::{Panel, Series, panels_png};
+use crate::plot::{Panel, Series, Style, panels_png};
 use crate::walk::{StepRecord, WalkRun, stance_pairs};
 
 const BLUE: RGBColor = RGBColor(31, 119, 180);
@@ -24,7 +24,11 @@ fn series<'a>(
         name,
         points,
         color,
-        markers,
+        style: if markers {
+            Style::LineAndMarkers
+        } else {
+            Style::Line
+        },
     }
 }
 

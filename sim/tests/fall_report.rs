@@ -29,6 +29,12 @@ fn the_report_lists_the_seeds_that_fall() {
         .collect();
     let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
     assert_eq!(reported, fell);
+    // Every run's end, a fall's where it fell.
+    let ids: Vec<u64> = report.ends.iter().map(|e| e.0).collect();
+    assert_eq!(ids, (1..=12).collect::<Vec<_>>());
+    for f in &report.falls {
+        assert!(report.ends.contains(&(f.run, f.x)), "{f:?}");
+    }
     assert!(
         !fell.is_empty(),
         "no seed of 1-12 falls (2 and 10 did when this was written): pick seeds that do"
@@ -63,6 +69,7 @@ fn the_report_lists_the_seeds_that_fall() {
             },
             ..plan
         },
+        ends: Vec::new(),
         falls: Vec::new(),
     };
     let md = scaled.markdown();
