@@ -194,8 +194,8 @@ impl Runs {
             }
             Runs::Shifts { count, step } => format!(
                 "exact sensors, start shifted by 0–{} mm in steps of {} mm",
-                1e3 * (count.saturating_sub(1)) as f64 * step,
-                1e3 * step
+                shortest(1e3 * (count.saturating_sub(1)) as f64 * step),
+                shortest(1e3 * step)
             ),
         }
     }
@@ -215,6 +215,17 @@ impl Runs {
             Runs::Shifts { step, .. } => 1e3 * id as f64 * step,
         }
     }
+
+    /// [`Runs::value`] as the report prints it.
+    pub fn label(&self, id: u64) -> String {
+        shortest(self.value(id))
+    }
+}
+
+/// `v` to 3 decimals without trailing zeros: 14.3, not 14.299999999999999.
+fn shortest(v: f64) -> String {
+    let s = format!("{v:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
 /// What `slipwalk falls` runs.
@@ -327,7 +338,7 @@ impl FallsReport {
             let _ = writeln!(
                 out,
                 "| {} | {:.2} | {:.2} | {} | {} |",
-                p.runs.value(f.run),
+                p.runs.label(f.run),
                 f.time,
                 f.x,
                 f.feature,
@@ -368,6 +379,30 @@ mod tests {
                 t
             })
             .collect()
+    }
+
+    #[test]
+    fn runs_are_named_in_their_unit() {
+        let shifts = Runs::Shifts {
+            count: 54,
+            step: 0.0013,
+        };
+        assert_eq!(shifts.label(11), "14.3");
+        assert_eq!(shifts.label(0), "0");
+        let mm = Runs::Shifts {
+            count: 101,
+            step: 0.001,
+        };
+        assert_eq!(mm.label(100), "100");
+        assert_eq!(
+            shifts.describe(),
+            "exact sensors, start shifted by 0–68.9 mm in steps of 1.3 mm"
+        );
+        let seeds = Runs::Noise {
+            seeds: 3..=9,
+            scale: 1.0,
+        };
+        assert_eq!((seeds.label(7), seeds.ids().len()), ("7".to_owned(), 7));
     }
 
     #[test]
