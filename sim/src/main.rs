@@ -172,20 +172,8 @@ fn main() -> ExitCode {
             shifts,
             shift_step,
             out,
-        } => {
-            let runs = match shifts {
-                Some(count) => Ok(Runs::Shifts {
-                    count,
-                    step: shift_step,
-                }),
-                None if seeds == 0 => Err("--seeds must be at least 1".to_owned()),
-                None => Ok(Runs::Noise {
-                    seeds: first..=first.saturating_add(seeds - 1),
-                    scale: noise_scale,
-                }),
-            };
-            runs.and_then(|runs| falls(&scene, runs, speed, duration, &out))
-        }
+        } => falls_runs(shifts, shift_step, first, seeds, noise_scale)
+            .and_then(|runs| falls(&scene, runs, speed, duration, &out)),
         Command::Walk {
             scene,
             robot,
@@ -278,14 +266,27 @@ fn margins(seeds: u64, out: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn falls(scene: &str, runs: Runs, speed: f64, duration: f64, out: &Path) -> Result<(), String> {
-    match runs {
-        Runs::Shifts { count: 0, .. } => return Err("--shifts must be at least 1".into()),
-        Runs::Shifts { step, .. } if !step.is_finite() => {
-            return Err("--shift-step must be finite".into());
-        }
-        _ => {}
+/// The runs of `slipwalk falls`: `--shifts` if given, else the noise seeds.
+fn falls_runs(
+    shifts: Option<u64>,
+    step: f64,
+    first: u64,
+    seeds: u64,
+    scale: f64,
+) -> Result<Runs, String> {
+    match shifts {
+        Some(0) => Err("--shifts must be at least 1".into()),
+        Some(_) if !step.is_finite() => Err("--shift-step must be finite".into()),
+        Some(count) => Ok(Runs::Shifts { count, step }),
+        None if seeds == 0 => Err("--seeds must be at least 1".into()),
+        None => Ok(Runs::Noise {
+            seeds: first..=first.saturating_add(seeds - 1),
+            scale,
+        }),
     }
+}
+
+fn falls(scene: &str, runs: Runs, speed: f64, duration: f64, out: &Path) -> Result<(), String> {
     let plan = fall_cause::FallsPlan {
         scene: scene::resolve(scene).map_err(|e| e.to_string())?,
         runs,
