@@ -14,6 +14,7 @@
 //! commit that set the reason.
 
 use slipwalk::Config;
+use slipwalk_sim::fall_cause::{FallsPlan, Runs, run_falls};
 use slipwalk_sim::margins::{self, PushTrial};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions, WalkRun};
@@ -121,6 +122,29 @@ fn course_noise_walks() -> Vec<u64> {
 fn course_with_noise_mostly_walks() {
     let walked = course_noise_walks();
     assert!(walked.len() >= 11, "only seeds {walked:?} of 1-16 walk");
+}
+
+/// A floor under the robustness against where the feet land, with exact sensors: 22 of the 36
+/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`); a change that drops it
+/// below 16 (two standard deviations of a 61 % rate) fails here.
+#[test]
+fn course_from_shifted_starts_mostly_walks() {
+    let plan = FallsPlan {
+        scene: scene::resolve("course").unwrap(),
+        runs: Runs::Shifts {
+            count: 36,
+            step: 0.002,
+        },
+        speed: 0.3,
+        duration: 20.0,
+    };
+    let report = run_falls(&plan, |_, _| {}).unwrap();
+    let walked = 36 - report.falls.len();
+    assert!(
+        walked >= 16,
+        "only {walked} of 36 starts walk:\n{}",
+        report.markdown()
+    );
 }
 
 #[test]
