@@ -25,7 +25,7 @@ fn states(model: &RobotModel) -> [(&'static str, ModelTerms, WbcCommand); 2] {
         },
         swing: None,
         posture: [0.0; 3],
-        slope: 0.0,
+        slopes: [0.0; 2],
     };
     let q = Vector7::from([0.1, 0.47, 0.02, -0.3, 0.6, -0.9, 1.2]);
     let qd = Vector7::from([0.3, 0.02, 0.1, -1.5, 0.5, 3.0, -2.0]);
@@ -47,7 +47,7 @@ fn states(model: &RobotModel) -> [(&'static str, ModelTerms, WbcCommand); 2] {
             },
         )),
         posture: [0.0; 3],
-        slope: 0.0,
+        slopes: [0.0; 2],
     };
     [
         ("double_support", double, stand),

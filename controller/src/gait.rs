@@ -21,8 +21,9 @@
 //!   the commanded speed ramps by [`GaitParams::speed_ramp`] per step and places the foot
 //!   (Eq. 5); Eq. 7 aims at `X_d^{n+1}` with a speed at most [`GaitParams::max_speed_change`]
 //!   from the measured one and the desired height, warm-started from the last `u`; the line
-//!   through the old and the new foothold gives the ground slope that tilts the whole-body
-//!   controller's friction cones (clamped to [`GaitParams::max_slope`]; a drop of more than
+//!   through the old and the new foothold, and the parabola through the last three footholds
+//!   at the new one, give the two ground slopes whose friction cones the whole-body controller
+//!   keeps to (clamped to [`GaitParams::max_slope`]; a drop of more than
 //!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope).
 //! - **Recovery step**: a swing whose CoM velocity is more than
 //!   [`RecoveryParams::speed_error`] off the desired one (a push) lands within the leg's
@@ -210,8 +211,8 @@ struct Step {
     recovering: bool,
     /// How far a recovery step has brought the CoM reference down, m.
     lowering: f64,
-    /// Ground slope estimated from the last two footholds, rad.
-    slope: f64,
+    /// Ground slopes under the stance foot estimated from the last footholds, rad.
+    slopes: [f64; 2],
 }
 
 /// The gait state machine.
@@ -237,6 +238,8 @@ pub struct Gait {
     /// The last predicted step duration, s (the swing's landing time when Eq. 7 fails).
     duration: f64,
     touchdown: Option<TouchdownReport>,
+    /// The stance foot before the last one (world), for the terrain's curvature.
+    older: Option<Vector2<f64>>,
 }
 
 impl Gait {
@@ -260,6 +263,7 @@ impl Gait {
             position_error: 0.0,
             duration: 0.8 * slip.t_swing,
             touchdown: None,
+            older: None,
         }
     }
 
@@ -462,7 +466,7 @@ impl Gait {
             contact_ticks: 0,
             recovering: false,
             lowering: 0.0,
-            slope: self.slope(foot, old),
+            slopes: self.slopes(foot, old),
         });
     }
 
@@ -476,6 +480,33 @@ impl Gait {
             return -max;
         }
         (foot.y - old.y).atan2(foot.x - old.x).clamp(-max, max)
+    }
+
+    /// The ground slopes under a step from `old` to `foot`: [`Gait::slope`], and the slope at
+    /// `foot` of the parabola through the stance foot before `old`, `old` and `foot` (clamped
+    /// alike), lowest first. On curved ground (the course's undulations rise and fall 24°
+    /// within 0.43 m, six steps) the line's slope lags the one under the new foot by half a
+    /// step; the friction cones keep to both. After a drop, without a third foothold, or with
+    /// footholds closer in x than 1 cm (2 cm for the outer two), both are the line's.
+    fn slopes(&mut self, foot: Vector2<f64>, old: Vector2<f64>) -> [f64; 2] {
+        let line = self.slope(foot, old);
+        let spaced = |p: &Vector2<f64>| {
+            (old.x - p.x).abs() > 0.01
+                && (foot.x - old.x).abs() > 0.01
+                && (foot.x - p.x).abs() > 0.02
+        };
+        let drop = foot.y - old.y < -self.params.drop_for_max_slope;
+        let Some(p) = self.older.replace(old).filter(|p| spaced(p) && !drop) else {
+            return [line; 2];
+        };
+        let ahead = (foot.y - old.y) / (foot.x - old.x);
+        let behind = (old.y - p.y) / (old.x - p.x);
+        let curvature = (ahead - behind) / (foot.x - p.x);
+        let max = self.params.max_slope;
+        let curved = (ahead + curvature * (foot.x - old.x))
+            .atan()
+            .clamp(-max, max);
+        [line.min(curved), line.max(curved)]
     }
 
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
@@ -541,7 +572,7 @@ impl Gait {
                 },
             )),
             posture: [0.0; 3],
-            slope: step.slope,
+            slopes: step.slopes,
         }
     }
 }
@@ -562,7 +593,7 @@ fn double_support(p: Vector2<f64>, v: Vector2<f64>, a: Vector2<f64>) -> WbcComma
         },
         swing: None,
         posture: [0.0; 3],
-        slope: 0.0,
+        slopes: [0.0; 2],
     }
 }
 
@@ -690,6 +721,30 @@ mod tests {
         let gentle = g.slope(p(0.1, -0.005), p(0.0, 0.0));
         assert!((gentle + 0.05f64.atan()).abs() < 1e-12);
         assert_eq!(g.slope(p(0.1, -0.011), p(0.0, 0.0)), -21f64.to_radians());
+    }
+
+    #[test]
+    fn the_slopes_add_the_parabola_through_the_last_three_footholds() {
+        let mut g = gait(0.3);
+        // On z = x²/2 the slope at x is x.
+        let p = |x: f64| Vector2::new(x, 0.5 * x * x);
+        let first = g.slopes(p(0.07), p(0.0));
+        assert_eq!(first, [g.slope(p(0.07), p(0.0)); 2]);
+        // The line from 0.07 to 0.14 rises 0.105, the parabola at 0.14 rises 0.14.
+        let [low, high] = g.slopes(p(0.14), p(0.07));
+        assert!((low - 0.105f64.atan()).abs() < 1e-12, "{low}");
+        assert!((high - 0.14f64.atan()).abs() < 1e-12, "{high}");
+        // Going down the far side (the foothold line falls faster than the parabola's
+        // estimate), lowest first.
+        let q = |x: f64| Vector2::new(x, -0.5 * x * x);
+        let mut down = gait(0.3);
+        down.slopes(q(0.07), q(0.0));
+        let [low, high] = down.slopes(q(0.14), q(0.07));
+        assert!((low + 0.14f64.atan()).abs() < 1e-12 && (high + 0.105f64.atan()).abs() < 1e-12);
+        // A step in place and a drop leave the line's.
+        assert_eq!(g.slopes(p(0.145), p(0.14)), [g.slope(p(0.145), p(0.14)); 2]);
+        let drop = Vector2::new(0.2, p(0.145).y - 0.02);
+        assert_eq!(g.slopes(drop, p(0.145)), [-21f64.to_radians(); 2]);
     }
 
     #[test]

@@ -10,8 +10,8 @@
 //! The levels below it: contact (stance feet J q̈ = −J̇q̇; a swing foot carries F = 0), CoM
 //! height, torso posture, swing foot, CoM x, and optionally torque smoothing ‖τ − τ_prev‖²
 //! (§4.2). The friction cones (Eq. 15) are those of level ground intersected with those of
-//! ground tilted by the gait's slope estimate, so a foot on a 21° ramp does not slide
-//! (μ = 0.7 holds only tan(35° − 21°) = 0.25 of F_z forward there).
+//! ground tilted by each of the gait's two slope estimates, so a foot on a 21° ramp does not
+//! slide (μ = 0.7 holds only tan(35° − 21°) = 0.25 of F_z forward there).
 //!
 //! The task order departs from Table 1 (contact, CoM, swing foot / posture), which a point-footed
 //! robot cannot follow in single support: with no ankle torque the CoM's horizontal
@@ -57,8 +57,9 @@ pub struct WbcCommand {
     pub swing: Option<(Foot, PointReference)>,
     /// Torso pitch reference: angle, rate, acceleration.
     pub posture: [f64; 3],
-    /// Estimated ground slope along x, rad (positive rising ahead): tilts the friction cones.
-    pub slope: f64,
+    /// Estimated ground slopes along x under the stance feet, rad (positive rising ahead): the
+    /// friction cones hold on ground tilted by either (and on level ground).
+    pub slopes: [f64; 2],
 }
 
 /// The controller's settings.
@@ -262,7 +263,7 @@ impl Wbc {
         self.write_com(terms, cmd);
         self.write_swing(terms, cmd);
         self.write_posture(terms, cmd);
-        self.write_friction(cmd.slope);
+        self.write_friction(cmd.slopes);
         if let Some(id) = self.tasks.smoothing {
             let b = self.problem.task_mut(id).b_mut();
             for k in 0..4 {
@@ -386,13 +387,15 @@ impl Wbc {
         }
     }
 
-    /// Friction cones (Eq. 15) for ground tilted by `slope`, intersected with the level
-    /// ground's: the forward limit is tan(atan μ − max(slope, 0)), the backward one
-    /// tan(atan μ − max(−slope, 0)).
-    fn write_friction(&mut self, slope: f64) {
+    /// Friction cones (Eq. 15) for ground tilted by each of `slopes`, intersected with the
+    /// level ground's: the forward limit is tan(atan μ − max(slopes, 0)), the backward one
+    /// tan(atan μ − max(−slopes, 0)).
+    fn write_friction(&mut self, slopes: [f64; 2]) {
         let cone = self.params.friction.atan();
-        let forward = (cone - slope.max(0.0)).max(0.0).tan();
-        let backward = (cone - (-slope).max(0.0)).max(0.0).tan();
+        let up = slopes[0].max(slopes[1]).max(0.0);
+        let down = (-slopes[0].min(slopes[1])).max(0.0);
+        let forward = (cone - up).max(0.0).tan();
+        let backward = (cone - down).max(0.0).tan();
         let (c, _) = self.problem.inequalities_mut();
         for foot in 0..2 {
             let (row, fz) = (8 + 3 * foot, FORCE + 2 * foot + 1);

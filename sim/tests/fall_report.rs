@@ -83,7 +83,7 @@ fn the_report_lists_the_seeds_that_fall() {
 #[test]
 fn the_report_lists_the_start_shifts_that_fall() {
     let course = scene::resolve("course").unwrap();
-    // 0, 22 and 44 mm: the 22 mm start lands on the second stair's corner at 3.25 s.
+    // 0, 22 and 44 mm: the 44 mm start lands on the first stair's corner and falls at 2.24 s.
     let runs = Runs::Shifts {
         count: 3,
         step: 0.022,
@@ -107,7 +107,7 @@ fn the_report_lists_the_start_shifts_that_fall() {
         .collect();
     let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
     assert_eq!(reported, fell);
-    assert!(fell.contains(&1), "the 22 mm start walked: {fell:?}");
+    assert!(fell.contains(&2), "the 44 mm start walked: {fell:?}");
     let md = report.markdown();
     assert!(
         md.starts_with(
@@ -116,5 +116,5 @@ fn the_report_lists_the_start_shifts_that_fall() {
         "{md}"
     );
     assert!(md.contains("| shift (mm) | t (s) |"), "{md}");
-    assert!(md.contains("| 22 | "), "{md}");
+    assert!(md.contains("| 44 | "), "{md}");
 }

@@ -64,7 +64,7 @@ fn run(
             com: r,
             swing: None,
             posture: [0.0; 3],
-            slope: 0.0,
+            slopes: [0.0; 2],
         };
         let out = wbc
             .solve(&terms, &command)
@@ -177,7 +177,7 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
         },
         swing: None,
         posture: [0.0; 3],
-        slope: 0.0,
+        slopes: [0.0; 2],
     };
     let out = wbc.solve(&terms, &command).unwrap().clone();
     let max = out.torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
@@ -205,8 +205,9 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
 
 /// On a slope the friction cones tilt (Eq. 15 about the ground normal). With μ = 0.2 a forward
 /// CoM acceleration of 1.5 m/s² (F_x ≈ 0.15 F_z, within the support's ZMP limit) is met on level
-/// ground and down an 8° slope, whose forward cone is unchanged; up an 8° slope the forward
-/// limit is tan(atan 0.2 − 8°) = 0.058 and the forces stay within it.
+/// ground and down an 8° slope, whose forward cone is unchanged; when either of the two slope
+/// estimates rises 8° ahead the forward limit is tan(atan 0.2 − 8°) = 0.058 and the forces stay
+/// within it.
 #[test]
 fn friction_cones_tilt_with_the_slope() {
     let terms = walk_start_terms();
@@ -222,10 +223,10 @@ fn friction_cones_tilt_with_the_slope() {
         },
         swing: None,
         posture: [0.0; 3],
-        slope: 0.0,
+        slopes: [0.0; 2],
     };
-    let mut solve = |slope: f64| {
-        command.slope = slope;
+    let mut solve = |slopes: [f64; 2]| {
+        command.slopes = slopes;
         let out = wbc.solve(&terms, &command).unwrap();
         let qdd = Vector7::from_column_slice(&out.qdd);
         let accel = (terms.com.jacobian * qdd + terms.com.jdot_qdot).x;
@@ -233,20 +234,25 @@ fn friction_cones_tilt_with_the_slope() {
     };
     let slope = 8f64.to_radians();
     let limit = (0.2f64.atan() - slope).tan();
-    for s in [0.0, -slope] {
+    for s in [[0.0; 2], [-slope; 2], [-slope, 0.0]] {
         let (accel, _) = solve(s);
         assert!(
             (accel - 1.5).abs() < 1e-6,
-            "slope {s}: CoM x acceleration {accel}"
+            "slopes {s:?}: CoM x acceleration {accel}"
         );
     }
-    let (accel, f) = solve(slope);
-    for foot in 0..2 {
-        let (fx, fz) = (f[2 * foot], f[2 * foot + 1]);
-        assert!(
-            fx <= limit * fz + 1e-9,
-            "foot {foot}: F_x {fx} > {limit} F_z ({fz})"
-        );
+    // Either estimate rising ahead limits the forward force.
+    let mut accel = f64::NEG_INFINITY;
+    for s in [[slope; 2], [-slope, slope]] {
+        let (a, f) = solve(s);
+        for foot in 0..2 {
+            let (fx, fz) = (f[2 * foot], f[2 * foot + 1]);
+            assert!(
+                fx <= limit * fz + 1e-9,
+                "slopes {s:?}, foot {foot}: F_x {fx} > {limit} F_z ({fz})"
+            );
+        }
+        accel = accel.max(a);
     }
     assert!(accel < 1.0, "up-slope: CoM x acceleration {accel} m/s²");
 }
