@@ -473,27 +473,30 @@ impl Gait {
     /// The ground slope under a step from `old` to `foot` (world positions), clamped to
     /// [`GaitParams::max_slope`], and that maximum down-slope after a drop of more than
     /// [`GaitParams::drop_for_max_slope`]: the terrain is unknown (§4.1), the footholds are
-    /// what the robot has felt of it.
+    /// what the robot has felt of it. The slope is along +x whichever way the step went (a
+    /// step back onto lower ground rises ahead).
     fn slope(&self, foot: Vector2<f64>, old: Vector2<f64>) -> f64 {
         let max = self.params.max_slope;
-        if foot.y - old.y < -self.params.drop_for_max_slope {
-            return -max;
+        let (dx, dy) = (foot.x - old.x, foot.y - old.y);
+        if dy < -self.params.drop_for_max_slope {
+            return -max * dx.signum();
         }
-        (foot.y - old.y).atan2(foot.x - old.x).clamp(-max, max)
+        (dy * dx.signum()).atan2(dx.abs()).clamp(-max, max)
     }
 
     /// The ground slopes under a step from `old` to `foot`: [`Gait::slope`], and the slope at
     /// `foot` of the parabola through the stance foot before `old`, `old` and `foot` (clamped
     /// alike), lowest first. On curved ground (the course's undulations rise and fall 24°
     /// within 0.43 m, six steps) the line's slope lags the one under the new foot by half a
-    /// step; the friction cones keep to both. After a drop, without a third foothold, or with
-    /// footholds closer in x than 1 cm (2 cm for the outer two), both are the line's.
+    /// step; the friction cones keep to both. After a drop, without a third foothold, or
+    /// unless both steps went the same way by more than 1 cm in x, both are the line's (a
+    /// parabola through a step back amplifies the mm the foothold heights are off by).
     fn slopes(&mut self, foot: Vector2<f64>, old: Vector2<f64>) -> [f64; 2] {
         let line = self.slope(foot, old);
+        // The two steps go the same way, each more than 1 cm.
         let spaced = |p: &Vector2<f64>| {
-            (old.x - p.x).abs() > 0.01
-                && (foot.x - old.x).abs() > 0.01
-                && (foot.x - p.x).abs() > 0.02
+            let (behind, ahead) = (old.x - p.x, foot.x - old.x);
+            behind * ahead > 0.0 && behind.abs() > 0.01 && ahead.abs() > 0.01
         };
         let drop = foot.y - old.y < -self.params.drop_for_max_slope;
         let Some(p) = self.older.replace(old).filter(|p| spaced(p) && !drop) else {
@@ -721,6 +724,10 @@ mod tests {
         let gentle = g.slope(p(0.1, -0.005), p(0.0, 0.0));
         assert!((gentle + 0.05f64.atan()).abs() < 1e-12);
         assert_eq!(g.slope(p(0.1, -0.011), p(0.0, 0.0)), -21f64.to_radians());
+        // A step back: 5 mm higher behind is ground falling ahead; a drop behind rises ahead.
+        let back = g.slope(p(-0.1, 0.005), p(0.0, 0.0));
+        assert!((back + 0.05f64.atan()).abs() < 1e-12, "{back}");
+        assert_eq!(g.slope(p(-0.1, -0.011), p(0.0, 0.0)), 21f64.to_radians());
     }
 
     #[test]
@@ -741,10 +748,13 @@ mod tests {
         down.slopes(q(0.07), q(0.0));
         let [low, high] = down.slopes(q(0.14), q(0.07));
         assert!((low + 0.14f64.atan()).abs() < 1e-12 && (high + 0.105f64.atan()).abs() < 1e-12);
-        // A step in place and a drop leave the line's.
+        // A step in place, a step back and a drop leave the line's.
         assert_eq!(g.slopes(p(0.145), p(0.14)), [g.slope(p(0.145), p(0.14)); 2]);
-        let drop = Vector2::new(0.2, p(0.145).y - 0.02);
-        assert_eq!(g.slopes(drop, p(0.145)), [-21f64.to_radians(); 2]);
+        g.slopes(p(0.2), p(0.145));
+        assert_eq!(g.slopes(p(0.1), p(0.2)), [g.slope(p(0.1), p(0.2)); 2]);
+        g.slopes(p(0.2), p(0.1));
+        let drop = Vector2::new(0.3, p(0.2).y - 0.02);
+        assert_eq!(g.slopes(drop, p(0.2)), [-21f64.to_radians(); 2]);
     }
 
     #[test]
