@@ -72,9 +72,9 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.76 m (mean 0.298 m/s) with a max \
-            touchdown speed error of 0.147 m/s (0.45 m/s touchdowns on the undulating ground and \
-            down the stairs)"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.34 m (mean 0.276 m/s) with a max \
+            touchdown speed error of 0.525 m/s (0.83 m/s down the second stair, then a stop at \
+            its foot; 10 of 83 touchdowns are more than 0.16 m/s off)"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -89,9 +89,9 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 9 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 3 that walk and \
-            even ±1 N·s leave touchdown speed errors of 0.09-0.35 m/s from the 3rd touchdown on \
-            (`slipwalk margins`)"]
+#[ignore = "measured: 9 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 3 that walk leave \
+            touchdown speed errors of 0.40-0.59 m/s from the 3rd touchdown on, and even ±1 N·s \
+            0.09-0.24 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         let td = margins::touchdowns(speed).unwrap();
@@ -116,17 +116,17 @@ fn course_noise_walks() -> Vec<u64> {
         .collect()
 }
 
-/// A floor under the measured robustness (13 of seeds 1–16 walk; 205 of seeds 1–256): a change
-/// that drops it below 11 of 16 fails here.
+/// A floor under the measured robustness (15 of seeds 1–16 walk; 218 of seeds 1–256): a change
+/// that drops it below 11 of 16 (two standard deviations of an 85 % rate) fails here.
 #[test]
 fn course_with_noise_mostly_walks() {
     let walked = course_noise_walks();
     assert!(walked.len() >= 11, "only seeds {walked:?} of 1-16 walk");
 }
 
-/// A floor under the robustness against where the feet land, with exact sensors: 22 of the 36
-/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`); a change that drops it
-/// below 16 (two standard deviations of a 61 % rate) fails here.
+/// A floor under the robustness against where the feet land, with exact sensors: 27 of the 36
+/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 54 of the 72 of 1 mm);
+/// a change that drops it below 22 (two standard deviations of a 77 % rate) fails here.
 #[test]
 fn course_from_shifted_starts_mostly_walks() {
     let plan = FallsPlan {
@@ -141,15 +141,15 @@ fn course_from_shifted_starts_mostly_walks() {
     let report = run_falls(&plan, |_, _| {}).unwrap();
     let walked = 36 - report.falls.len();
     assert!(
-        walked >= 16,
+        walked >= 22,
         "only {walked} of 36 starts walk:\n{}",
         report.markdown()
     );
 }
 
 #[test]
-#[ignore = "measured: seeds 2, 10 and 11 of 1-16 fall (2 on the ramp down, 10 on the stairs down, \
-            11 on the undulating ground); 205 of seeds 1-256 walk the 20 s"]
+#[ignore = "measured: seed 5 of 1-16 falls (on the ramp up at 4.5 s); 218 of seeds 1-256 walk \
+            the 20 s"]
 fn course_with_noise() {
     assert_eq!(course_noise_walks(), (1..=16).collect::<Vec<_>>());
 }
