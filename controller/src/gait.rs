@@ -490,7 +490,8 @@ impl Gait {
     /// within 0.43 m, six steps) the line's slope lags the one under the new foot by half a
     /// step; the friction cones keep to both. After a drop, without a third foothold, or
     /// unless both steps went the same way by more than 1 cm in x, both are the line's (a
-    /// parabola through a step back amplifies the mm the foothold heights are off by).
+    /// parabola through a step back amplifies the mm the foothold heights are off by). `old`
+    /// becomes the third foothold of the next step's estimate.
     fn slopes(&mut self, foot: Vector2<f64>, old: Vector2<f64>) -> [f64; 2] {
         let line = self.slope(foot, old);
         // The two steps go the same way, each more than 1 cm.
@@ -741,8 +742,7 @@ mod tests {
         let [low, high] = g.slopes(p(0.14), p(0.07));
         assert!((low - 0.105f64.atan()).abs() < 1e-12, "{low}");
         assert!((high - 0.14f64.atan()).abs() < 1e-12, "{high}");
-        // Going down the far side (the foothold line falls faster than the parabola's
-        // estimate), lowest first.
+        // Over a crest the parabola falls faster than the line; lowest first.
         let q = |x: f64| Vector2::new(x, -0.5 * x * x);
         let mut down = gait(0.3);
         down.slopes(q(0.07), q(0.0));
