@@ -24,7 +24,9 @@
 //!   through the old and the new foothold, and the parabola through the last three footholds
 //!   at the new one, give the two ground slopes whose friction cones the whole-body controller
 //!   keeps to (clamped to [`GaitParams::max_slope`]; a drop of more than
-//!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope).
+//!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope); for the first
+//!   [`GaitParams::settle_time`] of a stance the cones are narrowed by
+//!   [`GaitParams::settle_margin`] on both sides.
 //! - **Recovery step**: a swing whose CoM velocity is more than
 //!   [`RecoveryParams::speed_error`] off the desired one (a push) lands within the leg's
 //!   reach of where the hip will be at the landing time, the CoM reference coming down as far
@@ -88,6 +90,14 @@ pub struct GaitParams {
     /// down-slope, [`GaitParams::max_slope`]: the first foot on a ramp down lies only a few mm
     /// lower, yet it is where a braking foot slides.
     pub drop_for_max_slope: f64,
+    /// Time after a touchdown during which the friction cones are narrowed, s: a new contact
+    /// may sit on a stair's edge or a curve whose normal the footholds do not show (the foot
+    /// sphere on an edge tilts it by asin(d/r)), so the new stance foot is asked for less
+    /// tangential force until it has settled.
+    pub settle_time: f64,
+    /// How far the cones are narrowed meanwhile, rad, on both sides (as if the ground could be
+    /// that much steeper either way than the slope estimates).
+    pub settle_margin: f64,
     /// Fraction of Eq. 7's correction `u* − u` applied at a touchdown (1 applies `u*`): the
     /// return map leaves out the swing leg's reaction and the pendulum the WBC lets the CoM
     /// follow, so the full correction overshoots and one converged solve can jolt a steady gait
@@ -118,6 +128,8 @@ impl Default for GaitParams {
             swing_clearance: 0.07,
             max_slope: 21f64.to_radians(),
             drop_for_max_slope: 0.01,
+            settle_time: 0.04,
+            settle_margin: 5f64.to_radians(),
             spring_relaxation: 0.2,
             recovery: RecoveryParams::default(),
             max_pitch: 0.8,
@@ -153,6 +165,12 @@ impl GaitParams {
             ("swing_clearance", self.swing_clearance, unbounded),
             ("max_slope", self.max_slope, std::f64::consts::FRAC_PI_2),
             ("drop_for_max_slope", self.drop_for_max_slope, unbounded),
+            ("settle_time", self.settle_time, unbounded),
+            (
+                "settle_margin",
+                self.settle_margin,
+                std::f64::consts::FRAC_PI_2,
+            ),
             ("spring_relaxation", self.spring_relaxation, 1.0),
             ("min_height_fraction", self.min_height_fraction, 1.0),
         ];
@@ -165,6 +183,16 @@ impl GaitParams {
             return Err("contact_debounce must be at least 1 tick".into());
         }
         Ok(())
+    }
+
+    /// The slopes the friction cones keep to at `time` s after the touchdown: the estimates,
+    /// widened by [`GaitParams::settle_margin`] for the first [`GaitParams::settle_time`].
+    fn cone_slopes(&self, [low, high]: [f64; 2], time: f64) -> [f64; 2] {
+        if time < self.settle_time {
+            [low - self.settle_margin, high + self.settle_margin]
+        } else {
+            [low, high]
+        }
     }
 }
 
@@ -576,7 +604,7 @@ impl Gait {
                 },
             )),
             posture: [0.0; 3],
-            slopes: step.slopes,
+            slopes: self.params.cone_slopes(step.slopes, s.time),
         }
     }
 }
@@ -755,6 +783,21 @@ mod tests {
         g.slopes(p(0.2), p(0.1));
         let drop = Vector2::new(0.3, p(0.2).y - 0.02);
         assert_eq!(g.slopes(drop, p(0.2)), [-21f64.to_radians(); 2]);
+    }
+
+    #[test]
+    fn a_new_stance_gets_narrower_cones_until_it_settles() {
+        let params = GaitParams::default();
+        let (m, slopes) = (params.settle_margin, [-0.1, 0.2]);
+        assert_eq!(params.cone_slopes(slopes, 0.0), [-0.1 - m, 0.2 + m]);
+        let late = params.settle_time - 0.002;
+        assert_eq!(params.cone_slopes(slopes, late), [-0.1 - m, 0.2 + m]);
+        assert_eq!(params.cone_slopes(slopes, params.settle_time), slopes);
+        let bad = GaitParams {
+            settle_margin: f64::NAN,
+            ..params
+        };
+        assert!(bad.validate().unwrap_err().contains("settle_margin"));
     }
 
     #[test]
