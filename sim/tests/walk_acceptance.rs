@@ -72,9 +72,9 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.34 m (mean 0.276 m/s) with a max \
-            touchdown speed error of 0.525 m/s (0.83 m/s down the second stair, then a stop at \
-            its foot; 10 of 83 touchdowns are more than 0.16 m/s off)"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.42 m (mean 0.280 m/s) with a max \
+            touchdown speed error of 0.216 m/s (0.08-0.09 m/s at the foot of the ramp up and on \
+            the undulating ground; 80 of 83 touchdowns within 0.16 m/s)"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -89,8 +89,8 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 9 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 3 that walk leave \
-            touchdown speed errors of 0.40-0.59 m/s from the 3rd touchdown on, and even ±1 N·s \
+#[ignore = "measured: 7 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 5 that walk leave \
+            touchdown speed errors of 0.38-0.71 m/s from the 3rd touchdown on, and even ±1 N·s \
             0.09-0.24 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
@@ -116,7 +116,7 @@ fn course_noise_walks() -> Vec<u64> {
         .collect()
 }
 
-/// A floor under the measured robustness (15 of seeds 1–16 walk; 218 of seeds 1–256): a change
+/// A floor under the measured robustness (15 of seeds 1–16 walk; 219 of seeds 1–256): a change
 /// that drops it below 11 of 16 (two standard deviations of an 85 % rate) fails here.
 #[test]
 fn course_with_noise_mostly_walks() {
@@ -124,9 +124,9 @@ fn course_with_noise_mostly_walks() {
     assert!(walked.len() >= 11, "only seeds {walked:?} of 1-16 walk");
 }
 
-/// A floor under the robustness against where the feet land, with exact sensors: 27 of the 36
-/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 54 of the 72 of 1 mm);
-/// a change that drops it below 22 (two standard deviations of a 77 % rate) fails here.
+/// A floor under the robustness against where the feet land, with exact sensors: 29 of the 36
+/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 59 of the 72 of 1 mm);
+/// a change that drops it below 24 (two standard deviations of an 80 % rate) fails here.
 #[test]
 fn course_from_shifted_starts_mostly_walks() {
     let plan = FallsPlan {
@@ -141,15 +141,15 @@ fn course_from_shifted_starts_mostly_walks() {
     let report = run_falls(&plan, |_, _| {}).unwrap();
     let walked = 36 - report.falls.len();
     assert!(
-        walked >= 22,
+        walked >= 24,
         "only {walked} of 36 starts walk:\n{}",
         report.markdown()
     );
 }
 
 #[test]
-#[ignore = "measured: seed 5 of 1-16 falls (on the ramp up at 4.5 s); 218 of seeds 1-256 walk \
-            the 20 s"]
+#[ignore = "measured: seed 8 of 1-16 falls (a corner of the second stair at 3.4 s); 219 of \
+            seeds 1-256 walk the 20 s"]
 fn course_with_noise() {
     assert_eq!(course_noise_walks(), (1..=16).collect::<Vec<_>>());
 }
