@@ -83,7 +83,7 @@ fn the_report_lists_the_seeds_that_fall() {
 #[test]
 fn the_report_lists_the_start_shifts_that_fall() {
     let course = scene::resolve("course").unwrap();
-    // 0, 22 and 44 mm: the 44 mm start lands on the first stair's corner and falls at 2.24 s.
+    // 0, 22 and 44 mm: the 44 mm start lands on the first stair's corner and falls at 2.35 s.
     let runs = Runs::Shifts {
         count: 3,
         step: 0.022,
