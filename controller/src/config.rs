@@ -27,6 +27,12 @@ pub struct Config {
     pub torque_smoothing: bool,
     /// Joint damping of the safe mode after a fall, N·m·s/rad.
     pub fault_damping: f64,
+    /// Factor on the joint torques while the stance foot's contact switch is open in single
+    /// support. The whole-body controller's model holds that foot fixed on the ground; when
+    /// it has rolled off a stair's edge or slides unloaded, the torques meant to push on the
+    /// ground whip the light legs instead (a foot off an edge: ±100 N·m within 3 ticks, then
+    /// a fall).
+    pub unloaded_stance_torque_scale: f64,
 }
 
 /// A configuration value that cannot work, with the field's name.
@@ -104,6 +110,7 @@ impl Config {
             backend: QpBackend::default(),
             torque_smoothing: false,
             fault_damping: 1.0,
+            unloaded_stance_torque_scale: 0.5,
         }
     }
 
@@ -201,6 +208,12 @@ impl Config {
             "fault_damping",
             self.fault_damping.is_finite() && self.fault_damping >= 0.0,
             || format!("must be >= 0, got {}", self.fault_damping),
+        )?;
+        let scale = self.unloaded_stance_torque_scale;
+        check(
+            "unloaded_stance_torque_scale",
+            (0.0..=1.0).contains(&scale),
+            || format!("must be in [0, 1], got {scale}"),
         )
     }
 }
@@ -227,7 +240,7 @@ mod tests {
     #[test]
     fn bad_values_name_their_field() {
         type Spoil = fn(&mut Config);
-        let cases: [(Spoil, &str); 9] = [
+        let cases: [(Spoil, &str); 11] = [
             (|c| c.speed = f64::NAN, "speed"),
             (|c| c.gait.contact_debounce = 0, "gait"),
             (|c| c.gait.min_swing_fraction = f64::NAN, "gait"),
@@ -237,6 +250,14 @@ mod tests {
             (|c| c.speed = 5.0, "speed"),
             (|c| c.slip.com_height = 0.6, "slip.com_height"),
             (|c| c.fault_damping = -1.0, "fault_damping"),
+            (
+                |c| c.unloaded_stance_torque_scale = 1.5,
+                "unloaded_stance_torque_scale",
+            ),
+            (
+                |c| c.unloaded_stance_torque_scale = f64::NAN,
+                "unloaded_stance_torque_scale",
+            ),
         ];
         for (spoil, field) in cases {
             let mut c = Config::paper();

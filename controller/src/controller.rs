@@ -7,7 +7,7 @@ use crate::estimator::Estimator;
 use crate::gait::{Gait, TouchdownReport};
 use crate::io::{Sensors, Status};
 use crate::model::{Foot, RobotModel, dof};
-use crate::wbc::{Wbc, WbcParams};
+use crate::wbc::{Wbc, WbcCommand, WbcParams};
 use std::time::Instant;
 
 /// What a user wants to plot besides the torques.
@@ -148,13 +148,14 @@ impl Controller {
         let mut hqp_us = 0.0;
         out.status = match command {
             Some(cmd) => {
+                let scale = self.torque_scale(&cmd, sensors.contact);
                 let solve_start = Instant::now();
                 let solved = self.wbc.solve(self.estimator.terms(), &cmd);
                 hqp_us = solve_start.elapsed().as_secs_f64() * 1e6;
                 match solved {
                     Ok(result) => {
                         for (t, r) in out.torque.iter_mut().zip(result.torque) {
-                            *t = r.clamp(-limit, limit);
+                            *t = r.clamp(-limit, limit) * scale;
                         }
                         let d = &mut out.diagnostics;
                         d.com_reference = [
@@ -199,6 +200,18 @@ impl Controller {
         out
     }
 
+    /// The factor on the whole-body controller's torques: [`Config::unloaded_stance_torque_scale`]
+    /// while `cmd` is single support on a foot whose contact switch is open, else 1.
+    fn torque_scale(&self, cmd: &WbcCommand, contact: [bool; 2]) -> f64 {
+        let single = cmd.stance[0] != cmd.stance[1];
+        let unloaded = (0..2).any(|k| cmd.stance[k] && !contact[k]);
+        if single && unloaded {
+            self.config.unloaded_stance_torque_scale
+        } else {
+            1.0
+        }
+    }
+
     /// The safe mode: joint damping only, within the torque limit.
     fn damp(&self, qd: &crate::model::Vector7, torque: &mut [f64; 4]) -> Status {
         let limit = self.config.robot.torque_limit;
@@ -221,5 +234,26 @@ mod tests {
         assert_eq!(c.config().speed, 0.3);
         c.set_speed(0.1).unwrap();
         assert_eq!(c.config().speed, 0.1);
+    }
+
+    #[test]
+    fn torques_are_scaled_only_on_an_unloaded_stance_foot_in_single_support() {
+        let c = Controller::new(Config::paper()).unwrap();
+        let command = |stance| WbcCommand {
+            stance,
+            com: Default::default(),
+            swing: None,
+            posture: [0.0; 3],
+            slopes: [0.0; 2],
+        };
+        let scale = c.config().unloaded_stance_torque_scale;
+        assert!(scale < 1.0);
+        let single_right = command([true, false]);
+        assert_eq!(c.torque_scale(&single_right, [true, false]), 1.0);
+        assert_eq!(c.torque_scale(&single_right, [true, true]), 1.0);
+        assert_eq!(c.torque_scale(&single_right, [false, true]), scale);
+        assert_eq!(c.torque_scale(&single_right, [false, false]), scale);
+        // Double support: the other foot carries the robot while one is unloaded.
+        assert_eq!(c.torque_scale(&command([true, true]), [false, true]), 1.0);
     }
 }

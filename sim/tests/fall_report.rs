@@ -83,10 +83,10 @@ fn the_report_lists_the_seeds_that_fall() {
 #[test]
 fn the_report_lists_the_start_shifts_that_fall() {
     let course = scene::resolve("course").unwrap();
-    // 0, 22 and 44 mm: the 44 mm start lands on the first stair's corner and falls at 2.35 s.
+    // 0, 18 and 36 mm: the 36 mm start lands on the first stair's corner and falls at 2.48 s.
     let runs = Runs::Shifts {
         count: 3,
-        step: 0.022,
+        step: 0.018,
     };
     let plan = FallsPlan {
         scene: course.clone(),
@@ -99,7 +99,7 @@ fn the_report_lists_the_start_shifts_that_fall() {
         .filter(|&k| {
             let options = WalkOptions {
                 duration: 5.0,
-                start_shift: 0.022 * k as f64,
+                start_shift: 0.018 * k as f64,
                 ..WalkOptions::new(course.clone())
             };
             walk::run(&options).unwrap().summary.fell
@@ -107,14 +107,14 @@ fn the_report_lists_the_start_shifts_that_fall() {
         .collect();
     let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
     assert_eq!(reported, fell);
-    assert!(fell.contains(&2), "the 44 mm start walked: {fell:?}");
+    assert!(fell.contains(&2), "the 36 mm start walked: {fell:?}");
     let md = report.markdown();
     assert!(
         md.starts_with(
-            "# Falls: course, exact sensors, start shifted by 0–44 mm in steps of 22 mm"
+            "# Falls: course, exact sensors, start shifted by 0–36 mm in steps of 18 mm"
         ),
         "{md}"
     );
     assert!(md.contains("| shift (mm) | t (s) |"), "{md}");
-    assert!(md.contains("| 44 | "), "{md}");
+    assert!(md.contains("| 36 | "), "{md}");
 }
