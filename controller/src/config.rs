@@ -28,10 +28,11 @@ pub struct Config {
     /// Joint damping of the safe mode after a fall, N·m·s/rad.
     pub fault_damping: f64,
     /// Factor on the joint torques while the stance foot's contact switch is open in single
-    /// support. The whole-body controller's model holds that foot fixed on the ground; when
-    /// it has rolled off a stair's edge or slides unloaded, the torques meant to push on the
-    /// ground whip the light legs instead (a foot off an edge: ±100 N·m within 3 ticks, then
-    /// a fall).
+    /// support before the step's landing time. The whole-body controller's model holds that
+    /// foot fixed on the ground; when it has rolled off a stair's edge or slides unloaded, the
+    /// torques meant to push on the ground whip the light legs instead (a foot off an edge:
+    /// ±100 N·m within 3 ticks, then a fall). After the landing time the gait unloads the
+    /// stance foot on purpose (late touchdown, §2.4) and the torques are left whole.
     pub unloaded_stance_torque_scale: f64,
 }
 

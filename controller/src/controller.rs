@@ -201,11 +201,12 @@ impl Controller {
     }
 
     /// The factor on the whole-body controller's torques: [`Config::unloaded_stance_torque_scale`]
-    /// while `cmd` is single support on a foot whose contact switch is open, else 1.
+    /// while `cmd` is single support on a foot whose contact switch is open before the step's
+    /// landing time ([`Gait::late`]), else 1.
     fn torque_scale(&self, cmd: &WbcCommand, contact: [bool; 2]) -> f64 {
         let single = cmd.stance[0] != cmd.stance[1];
         let unloaded = (0..2).any(|k| cmd.stance[k] && !contact[k]);
-        if single && unloaded {
+        if single && unloaded && !self.gait.late() {
             self.config.unloaded_stance_torque_scale
         } else {
             1.0

@@ -325,6 +325,13 @@ impl Gait {
         self.step.map_or(0.0, |s| s.sample.time)
     }
 
+    /// Whether the step's landing time has passed without a touchdown (§2.4's late
+    /// touchdown): the CoM then comes down and unloads the stance foot on purpose.
+    pub fn late(&self) -> bool {
+        self.step
+            .is_some_and(|s| s.sample.time >= s.swing.duration())
+    }
+
     /// The stance foot's world position in a step.
     pub fn stance_foot(&self) -> Option<(Foot, Vector2<f64>)> {
         self.step.map(|s| (s.stance, s.foot))
@@ -738,6 +745,35 @@ mod tests {
             let sink = slow.com.velocity.y - fast.com.velocity.y;
             assert!((sink - rate / 0.002).abs() < 1e-9, "{k}: {sink}");
         }
+    }
+
+    #[test]
+    fn a_step_is_late_from_its_landing_time_on() {
+        let stand = GaitParams::default().stand_time;
+        let still = terms(0.0);
+        let ahead = still.foot(Foot::Right).position.x - still.com.position.x;
+        let v = ahead / (0.3 * SlipParams::walking_robot().foot.k_v);
+        let mut g = gait(0.3);
+        for k in 0..=((stand + 0.01) / 0.002) as u32 {
+            g.update(0.002 * f64::from(k), [true, true], &still);
+            assert!(!g.late());
+        }
+        let start = stand + 0.02;
+        g.update(start, [true, true], &moving(0.0, v));
+        assert_eq!(g.phase(), Phase::Step(Foot::Right));
+        let landing = g.step.unwrap().swing.duration();
+        let mut k = 1;
+        while !g.late() {
+            assert!(g.phase_time() < landing, "{} of {landing}", g.phase_time());
+            g.update(
+                start + 0.002 * f64::from(k),
+                [true, false],
+                &moving(0.0, 0.3),
+            );
+            k += 1;
+        }
+        assert_eq!(g.phase(), Phase::Step(Foot::Right));
+        assert!(g.phase_time() >= landing && g.phase_time() < landing + 0.002 + 1e-9);
     }
 
     #[test]

@@ -11,14 +11,14 @@ fn the_report_lists_the_seeds_that_fall() {
     let plan = FallsPlan {
         scene: course.clone(),
         runs: Runs::Noise {
-            seeds: 1..=12,
+            seeds: 13..=24,
             scale: 1.0,
         },
         speed: 0.3,
         duration: 20.0,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
-    let fell: Vec<u64> = (1..=12)
+    let fell: Vec<u64> = (13..=24)
         .filter(|&seed| {
             let options = WalkOptions {
                 noise: Some(seed),
@@ -31,13 +31,13 @@ fn the_report_lists_the_seeds_that_fall() {
     assert_eq!(reported, fell);
     // Every run's end, a fall's where it fell.
     let ids: Vec<u64> = report.ends.iter().map(|e| e.0).collect();
-    assert_eq!(ids, (1..=12).collect::<Vec<_>>());
+    assert_eq!(ids, (13..=24).collect::<Vec<_>>());
     for f in &report.falls {
         assert!(report.ends.contains(&(f.run, f.x)), "{f:?}");
     }
     assert!(
         !fell.is_empty(),
-        "no seed of 1-12 falls (2 and 10 did when this was written): pick seeds that do"
+        "no seed of 13-24 falls (17, 21 and 23 did when this was written): pick seeds that do"
     );
     let counted: usize = report
         .counts()
@@ -57,7 +57,7 @@ fn the_report_lists_the_seeds_that_fall() {
         );
     }
     assert!(
-        md.starts_with("# Falls: course, noise seeds 1–12, 0.3 m/s"),
+        md.starts_with("# Falls: course, noise seeds 13–24, 0.3 m/s"),
         "{md}"
     );
     // A scaled noise says so in the title.
@@ -83,10 +83,11 @@ fn the_report_lists_the_seeds_that_fall() {
 #[test]
 fn the_report_lists_the_start_shifts_that_fall() {
     let course = scene::resolve("course").unwrap();
-    // 0, 18 and 36 mm: the 36 mm start lands on the first stair's corner and falls at 2.48 s.
+    // 0 and 37 mm: the 37 mm start lands on the far edge of the 10 cm stair and falls at
+    // 3.25 s.
     let runs = Runs::Shifts {
-        count: 3,
-        step: 0.018,
+        count: 2,
+        step: 0.037,
     };
     let plan = FallsPlan {
         scene: course.clone(),
@@ -95,11 +96,11 @@ fn the_report_lists_the_start_shifts_that_fall() {
         duration: 5.0,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
-    let fell: Vec<u64> = (0..3)
+    let fell: Vec<u64> = (0..2)
         .filter(|&k| {
             let options = WalkOptions {
                 duration: 5.0,
-                start_shift: 0.018 * k as f64,
+                start_shift: 0.037 * k as f64,
                 ..WalkOptions::new(course.clone())
             };
             walk::run(&options).unwrap().summary.fell
@@ -107,14 +108,14 @@ fn the_report_lists_the_start_shifts_that_fall() {
         .collect();
     let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
     assert_eq!(reported, fell);
-    assert!(fell.contains(&2), "the 36 mm start walked: {fell:?}");
+    assert!(fell.contains(&1), "the 37 mm start walked: {fell:?}");
     let md = report.markdown();
     assert!(
         md.starts_with(
-            "# Falls: course, exact sensors, start shifted by 0–36 mm in steps of 18 mm"
+            "# Falls: course, exact sensors, start shifted by 0–37 mm in steps of 37 mm"
         ),
         "{md}"
     );
     assert!(md.contains("| shift (mm) | t (s) |"), "{md}");
-    assert!(md.contains("| 36 | "), "{md}");
+    assert!(md.contains("| 37 | "), "{md}");
 }
