@@ -72,9 +72,9 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.42 m (mean 0.280 m/s) with a max \
-            touchdown speed error of 0.216 m/s (0.08-0.09 m/s at the foot of the ramp up and on \
-            the undulating ground; 80 of 83 touchdowns within 0.16 m/s)"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.46 m (mean 0.282 m/s) with a max \
+            touchdown speed error of 0.504 m/s (0.80 m/s off the second stair down; 73 of 82 \
+            touchdowns within 0.16 m/s; over noise seeds 1-40 the median run's max is 0.248)"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -89,9 +89,9 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 7 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 5 that walk leave \
-            touchdown speed errors of 0.38-0.71 m/s from the 3rd touchdown on, and even ±1 N·s \
-            0.09-0.24 m/s (`slipwalk margins`)"]
+#[ignore = "measured: 9 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 3 that walk leave \
+            touchdown speed errors of 0.28-0.61 m/s from the 3rd touchdown on, and even ±1 N·s \
+            0.09-0.27 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         let td = margins::touchdowns(speed).unwrap();
@@ -109,8 +109,8 @@ fn pushes_in_single_support() {
     }
 }
 
-/// A floor under the robustness against where the feet land, with exact sensors: 29 of the 36
-/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 59 of the 72 of 1 mm);
+/// A floor under the robustness against where the feet land, with exact sensors: 34 of the 36
+/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 68 of the 72 of 1 mm);
 /// a change that drops it below 24 (two standard deviations of an 80 % rate) fails here.
 #[test]
 fn course_from_shifted_starts_mostly_walks() {
