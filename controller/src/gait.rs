@@ -717,8 +717,9 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_pushed_swing_brings_the_com_down_toward_its_reach() {
+    /// A gait at 0.3 m/s that stood, launched and began its first step (on the right foot) at
+    /// the returned time, not late before it.
+    fn first_step() -> (Gait, f64) {
         let stand = GaitParams::default().stand_time;
         let still = terms(0.0);
         let ahead = still.foot(Foot::Right).position.x - still.com.position.x;
@@ -726,13 +727,21 @@ mod tests {
         let mut g = gait(0.3);
         for k in 0..=((stand + 0.01) / 0.002) as u32 {
             g.update(0.002 * f64::from(k), [true, true], &still);
+            assert!(!g.late());
         }
-        g.update(stand + 0.02, [true, true], &moving(0.0, v));
+        let start = stand + 0.02;
+        g.update(start, [true, true], &moving(0.0, v));
         assert_eq!(g.phase(), Phase::Step(Foot::Right));
+        (g, start)
+    }
+
+    #[test]
+    fn a_pushed_swing_brings_the_com_down_toward_its_reach() {
+        let (g, start) = first_step();
         let (mut calm, mut pushed) = (g.clone(), g);
         let rate = GaitParams::default().recovery.lowering_rate * 0.002;
         for k in 1..=5 {
-            let t = stand + 0.02 + 0.002 * f64::from(k);
+            let t = start + 0.002 * f64::from(k);
             let slow = calm.update(t, [true, false], &moving(0.0, 0.3)).unwrap();
             // 3 m/s: Eq. 5's foothold lies far beyond the 0.18 m the leg reaches with the hip
             // down at 0.44 m, so the CoM reference comes down at the lowering rate.
@@ -749,18 +758,7 @@ mod tests {
 
     #[test]
     fn a_step_is_late_from_its_landing_time_on() {
-        let stand = GaitParams::default().stand_time;
-        let still = terms(0.0);
-        let ahead = still.foot(Foot::Right).position.x - still.com.position.x;
-        let v = ahead / (0.3 * SlipParams::walking_robot().foot.k_v);
-        let mut g = gait(0.3);
-        for k in 0..=((stand + 0.01) / 0.002) as u32 {
-            g.update(0.002 * f64::from(k), [true, true], &still);
-            assert!(!g.late());
-        }
-        let start = stand + 0.02;
-        g.update(start, [true, true], &moving(0.0, v));
-        assert_eq!(g.phase(), Phase::Step(Foot::Right));
+        let (mut g, start) = first_step();
         let landing = g.step.unwrap().swing.duration();
         let mut k = 1;
         while !g.late() {
