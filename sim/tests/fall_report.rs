@@ -8,17 +8,19 @@ use slipwalk_sim::walk::{self, WalkOptions};
 #[test]
 fn the_report_lists_the_seeds_that_fall() {
     let course = scene::resolve("course").unwrap();
+    let seeds = 13..=24;
     let plan = FallsPlan {
         scene: course.clone(),
         runs: Runs::Noise {
-            seeds: 13..=24,
+            seeds: seeds.clone(),
             scale: 1.0,
         },
         speed: 0.3,
         duration: 20.0,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
-    let fell: Vec<u64> = (13..=24)
+    let fell: Vec<u64> = seeds
+        .clone()
         .filter(|&seed| {
             let options = WalkOptions {
                 noise: Some(seed),
@@ -31,7 +33,7 @@ fn the_report_lists_the_seeds_that_fall() {
     assert_eq!(reported, fell);
     // Every run's end, a fall's where it fell.
     let ids: Vec<u64> = report.ends.iter().map(|e| e.0).collect();
-    assert_eq!(ids, (13..=24).collect::<Vec<_>>());
+    assert_eq!(ids, seeds.collect::<Vec<_>>());
     for f in &report.falls {
         assert!(report.ends.contains(&(f.run, f.x)), "{f:?}");
     }
@@ -85,10 +87,8 @@ fn the_report_lists_the_start_shifts_that_fall() {
     let course = scene::resolve("course").unwrap();
     // 0 and 37 mm: the 37 mm start lands on the far edge of the 10 cm stair and falls at
     // 3.25 s.
-    let runs = Runs::Shifts {
-        count: 2,
-        step: 0.037,
-    };
+    let (count, step) = (2, 0.037);
+    let runs = Runs::Shifts { count, step };
     let plan = FallsPlan {
         scene: course.clone(),
         runs: runs.clone(),
@@ -96,11 +96,11 @@ fn the_report_lists_the_start_shifts_that_fall() {
         duration: 5.0,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
-    let fell: Vec<u64> = (0..2)
+    let fell: Vec<u64> = (0..count)
         .filter(|&k| {
             let options = WalkOptions {
                 duration: 5.0,
-                start_shift: 0.037 * k as f64,
+                start_shift: step * k as f64,
                 ..WalkOptions::new(course.clone())
             };
             walk::run(&options).unwrap().summary.fell
