@@ -5,6 +5,7 @@ use crate::estimator::EstimatorParams;
 use crate::gait::GaitParams;
 use crate::hqp::QpBackend;
 use crate::params::{FootPlacementGains, RobotParams, SlipParams, TaskGains};
+use crate::placement_velocity::PlacementVelocity;
 use std::fmt;
 
 /// Everything [`crate::Controller::new`] needs.
@@ -115,6 +116,14 @@ impl Config {
         }
     }
 
+    /// The robot's Eq. 5 on the [`PlacementVelocity::Predicted`] velocity, with
+    /// [`GaitParams::predicted_placement_gains`](crate::gait::GaitParams) (README: "Predicted
+    /// foot placement").
+    pub fn with_predicted_placement(mut self) -> Self {
+        self.gait.placement_velocity = PlacementVelocity::Predicted;
+        self
+    }
+
     /// The §4.1 large robot (1.2 m, 65 kg, `models/biped_large.xml`): the SLIP lengths scale
     /// with the leg length, times with its square root, stiffness with mass / length and
     /// damping with mass / √length (dynamic similarity).
@@ -137,9 +146,13 @@ impl Config {
         slip.bounds.upper = slip.bounds.upper.component_mul(&scale);
         slip.foot.k_v *= time;
         slip.foot.k_p *= time;
+        let mut gait = small.gait;
+        gait.predicted_placement_gains.k_v *= time;
+        gait.predicted_placement_gains.k_p *= time;
         Self {
             robot,
             slip,
+            gait,
             fault_damping: small.fault_damping * mass * time,
             ..small
         }
@@ -236,6 +249,27 @@ mod tests {
         let large = Config::large();
         assert!((large.slip.mass - 65.0).abs() < 0.01);
         assert!(large.slip.com_height < large.slip.l_slack);
+    }
+
+    #[test]
+    fn predicted_placement_scales_its_gains_with_the_robot() {
+        let small = Config::paper().with_predicted_placement();
+        let large = Config::large().with_predicted_placement();
+        for c in [small, large] {
+            c.validate().unwrap();
+            assert_eq!(c.gait.placement_velocity, PlacementVelocity::Predicted);
+        }
+        // The SLIP planner's Eq. 5 keeps its gains.
+        assert_eq!(small.slip, Config::paper().slip);
+        // Time scales with √length, as for the planner's gains.
+        let (s, l) = (
+            small.gait.predicted_placement_gains,
+            large.gait.predicted_placement_gains,
+        );
+        let expected = large.slip.foot.k_v / small.slip.foot.k_v;
+        assert!((l.k_v / s.k_v - expected).abs() < 1e-12);
+        assert!((l.k_p / s.k_p - expected).abs() < 1e-12);
+        assert_eq!(l.k_i, s.k_i);
     }
 
     #[test]

@@ -34,7 +34,8 @@
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
-use crate::params::SlipParams;
+use crate::params::{FootPlacementGains, SlipParams};
+use crate::placement_velocity::PlacementVelocity;
 use crate::recovery_step::{Reach, RecoveryParams};
 use crate::slip::foot_placement::FootPlacement;
 use crate::slip::return_map;
@@ -103,6 +104,13 @@ pub struct GaitParams {
     /// follow, so the full correction overshoots and one converged solve can jolt a steady gait
     /// (flat ground: touchdown speeds 0.30 → 0.37 m/s after one).
     pub spring_relaxation: f64,
+    /// The CoM velocity the robot's Eq. 5 reads in every control period.
+    pub placement_velocity: PlacementVelocity,
+    /// The robot's Eq. 5 gains with [`PlacementVelocity::Predicted`] (the SLIP planner's
+    /// return map keeps `SlipParams::foot`): [0.11, 0.15, 0.04], near the pendulum's one-step
+    /// deadbeat gains for the 0.23 s steps the robot walks, K_vx + K_px = coth(ωT)/ω = 0.248 s
+    /// and K_px = 1/(ω sinh ωT) = 0.144 s.
+    pub predicted_placement_gains: FootPlacementGains,
     /// Recovery steps after a push.
     pub recovery: RecoveryParams,
     /// |pitch| beyond which the robot has fallen, rad.
@@ -131,6 +139,12 @@ impl Default for GaitParams {
             settle_time: 0.04,
             settle_margin: 5f64.to_radians(),
             spring_relaxation: 0.2,
+            placement_velocity: PlacementVelocity::Measured,
+            predicted_placement_gains: FootPlacementGains {
+                k_v: 0.11,
+                k_p: 0.15,
+                k_i: 0.04,
+            },
             recovery: RecoveryParams::default(),
             max_pitch: 0.8,
             min_height_fraction: 0.6,
@@ -172,6 +186,21 @@ impl GaitParams {
                 std::f64::consts::FRAC_PI_2,
             ),
             ("spring_relaxation", self.spring_relaxation, 1.0),
+            (
+                "predicted_placement_gains.k_v",
+                self.predicted_placement_gains.k_v,
+                unbounded,
+            ),
+            (
+                "predicted_placement_gains.k_p",
+                self.predicted_placement_gains.k_p,
+                unbounded,
+            ),
+            (
+                "predicted_placement_gains.k_i",
+                self.predicted_placement_gains.k_i,
+                unbounded,
+            ),
             ("min_height_fraction", self.min_height_fraction, 1.0),
         ];
         for (name, v, hi) in ranges {
@@ -476,7 +505,10 @@ impl Gait {
             return;
         };
         let law = FootPlacement {
-            gains: self.slip.foot,
+            gains: match self.params.placement_velocity {
+                PlacementVelocity::Measured => self.slip.foot,
+                PlacementVelocity::Predicted => self.params.predicted_placement_gains,
+            },
             desired_vx: target,
             position_error: context.position_error,
             x_touchdown: context.x_offset,
@@ -560,9 +592,12 @@ impl Gait {
         // Eq. 5 from the estimated CoM state relative to the stance foot (§4.1).
         let rel = terms.com.position - step.foot;
         let v = terms.com.velocity;
+        let time_to_landing = step.swing.duration() - s.time;
+        let placement = self.params.placement_velocity;
+        let vx = placement.velocity(terms, step.foot, time_to_landing, self.slip.gravity);
         let zeta = step
             .law
-            .zeta(&StanceState::new(rel.x, rel.y, v.x, v.y), s.time);
+            .zeta(&StanceState::new(rel.x, rel.y, vx, v.y), s.time);
         let mut landing = (terms.com.position.x + zeta, v.x);
         let late = s.time >= step.swing.duration();
         // A recovery step ([`crate::recovery_step`]): a foothold within the reach of the hip

@@ -10,7 +10,7 @@
 //! - [`wbc`]: the whole-body controller (§3.3–3.4, Table 1, Eqs. 13–16);
 //! - [`estimator`]: the floating-base state from IMU, encoders and contacts;
 //! - [`gait`]: the walking state machine (§2.2–2.4, §4.1), with [`swing_foot`]'s trajectory
-//!   and [`recovery_step`]'s reach after a push;
+//!   and [`recovery_step`]'s reach after a push, Eq. 5 reading [`placement_velocity`];
 //! - [`Controller`]: `Sensors` in, `Actuation` out, once per 2 ms tick; [`packed`]: an
 //!   `Actuation` as a flat array for hosts that pass numbers.
 
@@ -23,6 +23,7 @@ pub mod io;
 pub mod model;
 pub mod packed;
 pub mod params;
+pub mod placement_velocity;
 pub mod recovery_step;
 pub mod slip;
 pub mod swing_foot;

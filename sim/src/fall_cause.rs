@@ -18,6 +18,7 @@ use crate::parallel::parallel;
 use crate::scene::Scene;
 use crate::terrain::Terrain;
 use crate::walk::{self, TickRecord, WalkError, WalkOptions, WalkRun, stance_pairs};
+use slipwalk::placement_velocity::PlacementVelocity;
 
 /// Touchdowns before the fall checked for a corner landing.
 pub const LAST_TOUCHDOWNS: usize = 3;
@@ -235,6 +236,7 @@ pub struct FallsPlan {
     pub runs: Runs,
     pub speed: f64,
     pub duration: f64,
+    pub placement: PlacementVelocity,
 }
 
 /// The falls of a plan.
@@ -260,6 +262,7 @@ pub fn run_falls(
             let base = WalkOptions {
                 speed: plan.speed,
                 duration: plan.duration,
+                placement: plan.placement,
                 ..WalkOptions::new(plan.scene.clone())
             };
             walk::run(&plan.runs.options(id, base)).map(|run| {
@@ -306,12 +309,13 @@ impl FallsReport {
         let p = &self.plan;
         let runs = p.runs.ids().len();
         let mut out = format!(
-            "# Falls: {}, {}, {} m/s, {} s\n\n{} of {runs} walk the {} s; {} fall.\n\n\
+            "# Falls: {}, {}, {} m/s, {} s, {} placement\n\n{} of {runs} walk the {} s; {} fall.\n\n\
              | where (last foothold) | falls | corner | slide | other |\n|---|---|---|---|---|\n",
             p.scene.name,
             p.runs.describe(),
             p.speed,
             p.duration,
+            p.placement,
             runs - self.falls.len(),
             p.duration,
             self.falls.len()

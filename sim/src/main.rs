@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use plotters::style::RGBColor;
 use slipwalk::hqp::QpBackend;
+use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::fall_cause::Runs;
 use slipwalk_sim::plot::{Panel, Series, Style, panels_png};
 use slipwalk_sim::push::Push;
@@ -84,6 +85,8 @@ enum Command {
         /// Whole-body QP backend: active-set | clarabel.
         #[arg(long, default_value = "active-set")]
         qp: QpBackend,
+        #[command(flatten)]
+        placement: PlacementArg,
         /// Diagnostics: also log MuJoCo's true state (CoM, pitch, hip, feet) in log.csv.
         #[arg(long)]
         ground_truth: bool,
@@ -141,6 +144,8 @@ enum Command {
             requires = "shifts"
         )]
         shift_step: f64,
+        #[command(flatten)]
+        placement: PlacementArg,
         /// Output directory.
         #[arg(long, default_value = "out/falls")]
         out: PathBuf,
@@ -152,16 +157,32 @@ enum Command {
         /// Noise seeds per step height and direction.
         #[arg(long, default_value_t = 8)]
         seeds: u64,
+        #[command(flatten)]
+        placement: PlacementArg,
         /// Output directory.
         #[arg(long, default_value = "out/margins")]
         out: PathBuf,
     },
 }
 
+/// `--placement`, shared by `walk`, `falls` and `margins`.
+#[derive(Debug, clap::Args)]
+struct PlacementArg {
+    /// The CoM velocity Eq. 5 places the foot for: measured (§4.1) | predicted (the
+    /// pendulum's at the landing time, with the gains of Config::with_predicted_placement;
+    /// `walk` needs --inprocess for it).
+    #[arg(long, default_value = "measured")]
+    placement: PlacementVelocity,
+}
+
 fn main() -> ExitCode {
     let result = match Cli::parse().command {
         Command::Slip { steps, out } => slip(steps, &out),
-        Command::Margins { seeds, out } => margins(seeds, &out),
+        Command::Margins {
+            seeds,
+            placement,
+            out,
+        } => margins(seeds, placement.placement, &out),
         Command::Falls {
             scene,
             seeds,
@@ -171,9 +192,10 @@ fn main() -> ExitCode {
             noise_scale,
             shifts,
             shift_step,
+            placement,
             out,
         } => falls_runs(shifts, shift_step, first, seeds, noise_scale)
-            .and_then(|runs| falls(&scene, runs, speed, duration, &out)),
+            .and_then(|runs| falls(&scene, runs, (speed, duration), placement.placement, &out)),
         Command::Walk {
             scene,
             robot,
@@ -184,6 +206,7 @@ fn main() -> ExitCode {
             noise_scale,
             start_shift,
             qp,
+            placement,
             ground_truth,
             out,
             inprocess,
@@ -207,6 +230,7 @@ fn main() -> ExitCode {
                     noise_scale,
                     start_shift,
                     qp,
+                    placement: placement.placement,
                     progress: true,
                     video: video.then_some(video_size),
                     ..WalkOptions::new(scene)
@@ -249,10 +273,11 @@ fn walk_cli(options: &WalkOptions, ground_truth: bool, out: &Path) -> Result<(),
     Ok(())
 }
 
-fn margins(seeds: u64, out: &Path) -> Result<(), String> {
+fn margins(seeds: u64, placement: PlacementVelocity, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let plan = margins::MarginPlan {
         seeds,
+        placement,
         ..Default::default()
     };
     let report = margins::run_margins(&plan, out, |done, total| {
@@ -286,12 +311,20 @@ fn falls_runs(
     }
 }
 
-fn falls(scene: &str, runs: Runs, speed: f64, duration: f64, out: &Path) -> Result<(), String> {
+/// `slipwalk falls` at `(speed, duration)`.
+fn falls(
+    scene: &str,
+    runs: Runs,
+    (speed, duration): (f64, f64),
+    placement: PlacementVelocity,
+    out: &Path,
+) -> Result<(), String> {
     let plan = fall_cause::FallsPlan {
         scene: scene::resolve(scene).map_err(|e| e.to_string())?,
         runs,
         speed,
         duration,
+        placement,
     };
     let report = fall_cause::run_falls(&plan, |done, total| {
         eprint!("\rslipwalk falls: {done}/{total} runs");

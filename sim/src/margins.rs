@@ -16,6 +16,7 @@ use crate::parallel::parallel;
 use crate::push::Push;
 use crate::scene::{Scene, scenes_dir};
 use crate::walk::{self, WalkError, WalkOptions, WalkRun};
+use slipwalk::placement_velocity::PlacementVelocity;
 
 /// Where a single step meets the walk, m (the robot is in steady walking there).
 pub const STEP_X: f64 = 1.5;
@@ -37,6 +38,7 @@ pub struct PushTrial {
     pub fraction: f64,
     /// Impulse, N·s (sign = direction), spread over 0.1 s.
     pub impulse: f64,
+    pub placement: PlacementVelocity,
 }
 
 /// What a push trial did.
@@ -57,10 +59,12 @@ impl PushOutcome {
 fn walk_scene(
     scene: Scene,
     speed: f64,
+    placement: PlacementVelocity,
     f: impl FnOnce(&mut WalkOptions),
 ) -> Result<WalkRun, WalkError> {
     let mut options = WalkOptions::new(scene);
     options.speed = speed;
+    options.placement = placement;
     f(&mut options);
     walk::run(&options)
 }
@@ -73,8 +77,8 @@ fn push_scene() -> Scene {
 }
 
 /// The touchdown times of an unpushed 8 s walk at `speed` on the push scene.
-pub fn touchdowns(speed: f64) -> Result<Vec<f64>, WalkError> {
-    let run = walk_scene(push_scene(), speed, |o| o.duration = 8.0)?;
+pub fn touchdowns(speed: f64, placement: PlacementVelocity) -> Result<Vec<f64>, WalkError> {
+    let run = walk_scene(push_scene(), speed, placement, |o| o.duration = 8.0)?;
     Ok(run.steps.iter().map(|s| s.time).collect())
 }
 
@@ -95,7 +99,7 @@ pub fn push_for(trial: &PushTrial, touchdowns: &[f64]) -> Option<Push> {
 pub fn push_trial(trial: &PushTrial, touchdowns: &[f64]) -> Result<PushOutcome, WalkError> {
     let push = push_for(trial, touchdowns)
         .ok_or_else(|| WalkError::Walker("the unpushed run has too few touchdowns".into()))?;
-    let run = walk_scene(push_scene(), trial.speed, |o| {
+    let run = walk_scene(push_scene(), trial.speed, trial.placement, |o| {
         o.duration = 10.0;
         o.pushes = vec![push];
     })?;
@@ -165,14 +169,18 @@ pub fn step_scene(models: &Path, height: f64, up: bool) -> String {
 
 /// Walks a step scene written to `path` with sensor noise `seed` (`None`: exact sensors);
 /// true when the robot did not fall.
-pub fn step_trial(path: &Path, seed: Option<u64>) -> Result<bool, WalkError> {
+pub fn step_trial(
+    path: &Path,
+    seed: Option<u64>,
+    placement: PlacementVelocity,
+) -> Result<bool, WalkError> {
     let scene = Scene {
         path: path.to_path_buf(),
         name: path
             .file_stem()
             .map_or_else(String::new, |s| s.to_string_lossy().into_owned()),
     };
-    let run = walk_scene(scene, 0.3, |o| {
+    let run = walk_scene(scene, 0.3, placement, |o| {
         o.duration = STEP_TRIAL_S;
         o.noise = seed;
     })?;
@@ -190,6 +198,7 @@ pub struct MarginPlan {
     pub heights: Vec<f64>,
     /// Noise seeds of each step trial besides the exact-sensor one.
     pub seeds: u64,
+    pub placement: PlacementVelocity,
 }
 
 impl Default for MarginPlan {
@@ -200,6 +209,7 @@ impl Default for MarginPlan {
             impulses: vec![1.0, 2.0, 3.0, 4.0, 5.0, 7.5, 10.0],
             heights: (1..=10).map(|cm| f64::from(cm) / 100.0).collect(),
             seeds: 8,
+            placement: PlacementVelocity::default(),
         }
     }
 }
@@ -220,7 +230,7 @@ pub fn run_margins(
     let touchdowns: Vec<Vec<f64>> = plan
         .speeds
         .iter()
-        .map(|&v| touchdowns(v))
+        .map(|&v| touchdowns(v, plan.placement))
         .collect::<Result<_, _>>()?;
     let mut trials = Vec::new();
     for (k, &speed) in plan.speeds.iter().enumerate() {
@@ -231,6 +241,7 @@ pub fn run_margins(
                         speed,
                         fraction,
                         impulse,
+                        placement: plan.placement,
                     };
                     trials.push((k, trial));
                 }
@@ -261,11 +272,13 @@ pub fn run_margins(
     );
     let stepped = parallel(
         &steps,
-        |(_, _, path, seed)| step_trial(path, *seed),
+        |(_, _, path, seed)| step_trial(path, *seed, plan.placement),
         |d, _| progress(trials.len() + d, total),
     );
-    let mut report =
-        String::from("## Push recovery (push.xml, 0.1 s pushes in single support)\n\n");
+    let mut report = format!(
+        "## Push recovery (push.xml, 0.1 s pushes in single support, {} placement)\n\n",
+        plan.placement
+    );
     let columns: Vec<String> = plan
         .fractions
         .iter()
@@ -362,6 +375,7 @@ mod tests {
             speed: 0.3,
             fraction: 0.5,
             impulse: -2.0,
+            placement: PlacementVelocity::Measured,
         };
         let p = push_for(&trial, &td).unwrap();
         assert!((p.time - 1.65).abs() < 1e-12);

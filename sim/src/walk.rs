@@ -16,6 +16,7 @@ use mujoco_rs::prelude::*;
 use slipwalk::gait::TouchdownReport;
 use slipwalk::hqp::QpBackend;
 use slipwalk::model::Foot;
+use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk::{Actuation, Config, Controller, Diagnostics, Sensors, Status};
 
 use crate::actuator_map::ActuatorMap;
@@ -69,6 +70,8 @@ pub struct WalkOptions {
     /// terrain stays where it is.
     pub start_shift: f64,
     pub qp: QpBackend,
+    /// The CoM velocity Eq. 5 reads ([`Config::with_predicted_placement`] for `Predicted`).
+    pub placement: PlacementVelocity,
     /// Show a progress bar on stderr for runs longer than a few seconds.
     pub progress: bool,
     /// Render the run offscreen ([`crate::walk_video`]); `None`: no GL context at all.
@@ -89,6 +92,7 @@ impl WalkOptions {
             noise_scale: 1.0,
             start_shift: 0.0,
             qp: QpBackend::default(),
+            placement: PlacementVelocity::default(),
             progress: false,
             video: None,
         }
@@ -104,6 +108,7 @@ pub struct WalkSetup {
     pub timestep: f64,
     pub speed: f64,
     pub qp: QpBackend,
+    pub placement: PlacementVelocity,
 }
 
 /// Why a run could not be made.
@@ -244,9 +249,13 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
     Ok(())
 }
 
-/// The controller for a scene: the preset of its robot at the desired speed and QP backend.
+/// The controller for a scene: the preset of its robot at the desired speed, QP backend and
+/// placement velocity.
 pub fn controller_config(setup: &WalkSetup) -> Config {
     let mut config = setup.robot.config();
+    if setup.placement == PlacementVelocity::Predicted {
+        config = config.with_predicted_placement();
+    }
     config.speed = setup.speed;
     config.backend = setup.qp;
     config
@@ -297,6 +306,12 @@ fn plugin_config(model: &MjModel, key: &str) -> String {
 
 /// The plugin runs with the scene's `<config>`: options it would have to know must agree.
 fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), WalkError> {
+    if options.placement != PlacementVelocity::Measured {
+        return Err(WalkError::Options(format!(
+            "--placement {} needs --inprocess: the plugin's <config> has no placement",
+            options.placement
+        )));
+    }
     let speed = plugin_config(model, "speed");
     let speed_value = if speed.is_empty() {
         0.3
@@ -442,6 +457,7 @@ where
         timestep,
         speed: options.speed,
         qp: options.qp,
+        placement: options.placement,
     };
     let mut drive = make(&setup, &model)?;
     let sigmas = NoiseSigmas::for_weight(weight, options.noise_scale);

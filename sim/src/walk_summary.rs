@@ -64,6 +64,8 @@ pub struct Summary {
     pub noise: Option<NoiseSummary>,
     pub pushes: Vec<Push>,
     pub qp: &'static str,
+    /// The CoM velocity Eq. 5 read: "measured" (§4.1) or "predicted".
+    pub placement: &'static str,
     pub video: Option<VideoStats>,
 }
 
@@ -144,6 +146,7 @@ pub fn summarize(f: &RunFacts) -> Summary {
         noise: f.sigmas.map(|(seed, sigmas)| NoiseSummary { seed, sigmas }),
         pushes: f.options.pushes.clone(),
         qp: f.options.qp.name(),
+        placement: f.options.placement.as_str(),
         video: None,
     }
 }
@@ -168,8 +171,8 @@ impl Summary {
         };
         [
             format!(
-                "slipwalk walk: {} ({} robot, qp {})",
-                self.scene, self.robot, self.qp
+                "slipwalk walk: {} ({} robot, qp {}, {} placement)",
+                self.scene, self.robot, self.qp, self.placement
             ),
             format!("  result             {result}"),
             format!(

@@ -1,6 +1,7 @@
 //! `slipwalk falls` against independent runs: it reports exactly the seeds that fall, each
 //! once, and its counts add up.
 
+use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::fall_cause::{FallsPlan, FallsReport, Runs, run_falls};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions};
@@ -17,6 +18,7 @@ fn the_report_lists_the_seeds_that_fall() {
         },
         speed: 0.3,
         duration: 20.0,
+        placement: PlacementVelocity::Measured,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
     let fell: Vec<u64> = seeds
@@ -94,6 +96,7 @@ fn the_report_lists_the_start_shifts_that_fall() {
         runs: runs.clone(),
         speed: 0.3,
         duration: 5.0,
+        placement: PlacementVelocity::Measured,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
     let fell: Vec<u64> = (0..count)

@@ -7,6 +7,8 @@
 //! 4. course with sensor noise (seeds 1–16): no fall;
 //! 5. the large robot on its course: no fall.
 //!
+//! and what the predicted placement (an option, README: "Predicted foot placement") gains.
+//!
 //! Speed errors are MuJoCo's true CoM v_x at the touchdowns after the 3 start-up steps
 //! (walk_summary.rs). What the controller achieves so far runs (flat 20 s at 0.3 and 0.1 m/s,
 //! with noise, the large robot on flat; 20 s on the course without falling, both robots); the
@@ -14,6 +16,7 @@
 //! commit that set the reason.
 
 use slipwalk::Config;
+use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::fall_cause::{FallsPlan, Runs, run_falls};
 use slipwalk_sim::margins::{self, PushTrial};
 use slipwalk_sim::scene;
@@ -94,13 +97,14 @@ fn course_at_0_3() {
             0.09-0.27 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
-        let td = margins::touchdowns(speed).unwrap();
+        let td = margins::touchdowns(speed, PlacementVelocity::Measured).unwrap();
         for fraction in [0.1, 0.4, 0.7] {
             for impulse in [5.0, -5.0] {
                 let trial = PushTrial {
                     speed,
                     fraction,
                     impulse,
+                    placement: PlacementVelocity::Measured,
                 };
                 let outcome = margins::push_trial(&trial, &td).unwrap();
                 assert!(outcome.passed(), "{trial:?}: {outcome:?}");
@@ -122,6 +126,7 @@ fn course_from_shifted_starts_mostly_walks() {
         },
         speed: 0.3,
         duration: 20.0,
+        placement: PlacementVelocity::Measured,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
     let walked = 36 - report.falls.len();
@@ -140,6 +145,34 @@ fn course_with_noise() {
         .filter(|&seed| walk("course", 0.3, |o| o.noise = Some(seed)).summary.fell)
         .collect();
     assert!(fell.is_empty(), "seeds {fell:?} of 1-16 fall");
+}
+
+/// The predicted placement (README: "Predicted foot placement"): flat ground at 0.1 and
+/// 0.3 m/s within 0.03 m/s (0.016 and 0.016; the measured placement: 0.064 at 0.1 m/s), and
+/// the 12 ±1 N·s pushes of `margins --placement predicted` recovered within 0.05 m/s from the
+/// 3rd touchdown (0.02–0.05; the measured placement: 0.09–0.27).
+#[test]
+fn predicted_placement_tracks_flat_speed_and_recovers_small_pushes() {
+    let predicted = PlacementVelocity::Predicted;
+    for speed in [0.1, 0.3] {
+        let run = walk("flat", speed, |o| o.placement = predicted);
+        assert_walked(&run);
+        let error = run.summary.max_speed_error_mps.unwrap();
+        assert!(error <= 0.03, "{speed} m/s: max speed error {error}");
+        let td = margins::touchdowns(speed, predicted).unwrap();
+        for fraction in [0.1, 0.4, 0.7] {
+            for impulse in [1.0, -1.0] {
+                let trial = PushTrial {
+                    speed,
+                    fraction,
+                    impulse,
+                    placement: predicted,
+                };
+                let outcome = margins::push_trial(&trial, &td).unwrap();
+                assert!(outcome.passed(), "{trial:?}: {outcome:?}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk::{Actuation, Sensors, Status};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::scene::{self, Scene};
@@ -340,7 +341,7 @@ fn start_shift_moves_the_robot_not_what_it_senses() {
 }
 
 #[test]
-fn noise_scale_is_checked() {
+fn noise_scale_and_placement_are_checked() {
     let course = scene::resolve("course").unwrap();
     let negative = WalkOptions {
         noise: Some(1),
@@ -360,6 +361,17 @@ fn noise_scale_is_checked() {
     };
     let message = walk::run(&plugin).unwrap_err().to_string();
     assert!(message.contains("--noise-scale 0.5"), "{message}");
+    // Nor can its <config> choose the placement velocity.
+    let predicted = WalkOptions {
+        noise_scale: 1.0,
+        placement: PlacementVelocity::Predicted,
+        ..plugin
+    };
+    let message = walk::run(&predicted).unwrap_err().to_string();
+    assert!(
+        message.contains("--placement predicted needs --inprocess"),
+        "{message}"
+    );
 }
 
 #[test]

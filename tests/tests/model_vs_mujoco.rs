@@ -11,7 +11,8 @@
 //! Jacobian vs mj_jacSite; CoM vs subtree_com of `torso` (the root of the robot), CoM Jacobian
 //! vs mj_jacSubtreeCom; posture Jacobian vs the y row of the torso's rotational mj_jacBody;
 //! foot J̇ q̇ vs mj_jacDot · q̇ and vs a finite difference of MuJoCo's J q̇ along q̇; CoM J̇ q̇
-//! vs the finite difference of mj_jacSubtreeCom · q̇ (MuJoCo has no subtree J̇).
+//! vs the finite difference of mj_jacSubtreeCom · q̇ (MuJoCo has no subtree J̇); the
+//! angular momentum about the CoM vs subtree_angmom of `torso` (y, after mj_subtreeVel).
 
 use mujoco_rs::mujoco_c::mj_jacDot;
 use mujoco_rs::prelude::*;
@@ -219,6 +220,12 @@ fn check_robot(file: &str, params: RobotParams, seed: u64) {
         worst.record(
             "CoM J vs mj_jacSubtreeCom",
             rel(&matrix_rows(&terms.com.jacobian), &peer.com_jacobian()),
+        );
+        peer.data.subtree_vel();
+        let angmom = peer.data.subtree_angmom()[peer.torso][1];
+        worst.record(
+            "L about the CoM vs subtree_angmom",
+            rel(&[terms.centroidal_angular_momentum()], &[angmom]),
         );
         let jr = peer.data.jac_body(false, true, peer.torso).1;
         worst.record(

@@ -55,6 +55,9 @@ pub struct ModelTerms {
     pub hip: Vector2<f64>,
     /// Torso posture.
     pub posture: PostureTerms,
+    /// Total angular momentum about the hip (about +y), kg·m²/s: the generalized momentum
+    /// (D q̇) of the base pitch, which turns the whole robot rigidly about the hip.
+    pub hip_angular_momentum: f64,
 }
 
 impl PointTerms {
@@ -87,6 +90,7 @@ impl Default for ModelTerms {
                 jacobian: RowVector7::zeros(),
                 jdot_qdot: 0.0,
             },
+            hip_angular_momentum: 0.0,
         }
     }
 }
@@ -103,12 +107,30 @@ impl ModelTerms {
     /// velocities change. One model evaluation at the hip-relative state thus serves both the
     /// estimator and the whole-body controller.
     pub fn translate(&mut self, offset: Vector2<f64>, velocity: Vector2<f64>) {
+        self.hip_angular_momentum += self.mass() * cross(self.com.position - self.hip, velocity);
         for point in self.feet.iter_mut().chain(std::iter::once(&mut self.com)) {
             point.position += offset;
             point.velocity += velocity;
         }
         self.hip += offset;
     }
+
+    /// Total mass, kg (D's translational diagonal).
+    pub fn mass(&self) -> f64 {
+        self.mass_matrix[(dof::X, dof::X)]
+    }
+
+    /// Angular momentum about the CoM (about +y), kg·m²/s: what the torso's and the legs'
+    /// motion relative to the CoM carry.
+    pub fn centroidal_angular_momentum(&self) -> f64 {
+        let momentum = self.mass() * self.com.velocity;
+        self.hip_angular_momentum + cross(self.hip - self.com.position, momentum)
+    }
+}
+
+/// The y component of the planar cross product r × v (r, v in world x–z): r_z v_x − r_x v_z.
+fn cross(r: Vector2<f64>, v: Vector2<f64>) -> f64 {
+    r.y * v.x - r.x * v.y
 }
 
 /// Why a model could not be built or evaluated.
@@ -189,6 +211,7 @@ impl RobotModel {
         out.posture.rate = kin.twist[torso][0];
         out.posture.jacobian = angular_jacobian(&self.tree, &kin, torso);
         out.posture.jdot_qdot = kin.bias_accel[torso][0];
+        out.hip_angular_momentum = out.mass_matrix.row(torso).dot(&qd.transpose());
         out.selection.fill(0.0);
         for j in dof::ACTUATED {
             out.selection[(j, j)] = 1.0;
@@ -271,6 +294,8 @@ mod tests {
             assert!((a.jdot_qdot - b.jdot_qdot).amax() < 1e-12);
         }
         assert_eq!(moved.posture, there.posture);
+        let (a, b) = (moved.hip_angular_momentum, there.hip_angular_momentum);
+        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
     }
 
     #[test]
