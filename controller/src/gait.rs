@@ -10,7 +10,8 @@
 //!   "touchdown": the right foot becomes the stance foot and the left leg starts its swing.
 //! - **Step**: single support on the stance foot; the CoM follows the SLIP reference of the
 //!   current spring `u` ([`ComReference`]); the swing foot follows [`SwingFoot`] to Eq. 5's
-//!   ζ_x, computed every tick from the *estimated* velocity (§4.1), landing at the step
+//!   ζ_x, computed every tick from the *estimated* velocity (§4.1; or the one predicted for
+//!   the landing time, [`GaitParams::placement_velocity`]), landing at the step
 //!   duration the return map predicts for `u`. The step ends when the swing foot's contact
 //!   switch closes after [`GaitParams::min_swing_fraction`] of T_sw for
 //!   [`GaitParams::contact_debounce`] ticks: early (stepping up) at once, late (stepping down)
