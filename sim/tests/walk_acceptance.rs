@@ -97,18 +97,23 @@ fn course_at_0_3() {
             0.09-0.27 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
-        let td = margins::touchdowns(speed, PlacementVelocity::Measured).unwrap();
-        for fraction in [0.1, 0.4, 0.7] {
-            for impulse in [5.0, -5.0] {
-                let trial = PushTrial {
-                    speed,
-                    fraction,
-                    impulse,
-                    placement: PlacementVelocity::Measured,
-                };
-                let outcome = margins::push_trial(&trial, &td).unwrap();
-                assert!(outcome.passed(), "{trial:?}: {outcome:?}");
-            }
+        assert_pushes_recovered(speed, 5.0, PlacementVelocity::Measured);
+    }
+}
+
+/// ±`magnitude` N·s at 0.1, 0.4 and 0.7 of the stance (`margins`): no fall, and recovered.
+fn assert_pushes_recovered(speed: f64, magnitude: f64, placement: PlacementVelocity) {
+    let td = margins::touchdowns(speed, placement).unwrap();
+    for fraction in [0.1, 0.4, 0.7] {
+        for impulse in [magnitude, -magnitude] {
+            let trial = PushTrial {
+                speed,
+                fraction,
+                impulse,
+                placement,
+            };
+            let outcome = margins::push_trial(&trial, &td).unwrap();
+            assert!(outcome.passed(), "{trial:?}: {outcome:?}");
         }
     }
 }
@@ -159,19 +164,7 @@ fn predicted_placement_tracks_flat_speed_and_recovers_small_pushes() {
         assert_walked(&run);
         let error = run.summary.max_speed_error_mps.unwrap();
         assert!(error <= 0.03, "{speed} m/s: max speed error {error}");
-        let td = margins::touchdowns(speed, predicted).unwrap();
-        for fraction in [0.1, 0.4, 0.7] {
-            for impulse in [1.0, -1.0] {
-                let trial = PushTrial {
-                    speed,
-                    fraction,
-                    impulse,
-                    placement: predicted,
-                };
-                let outcome = margins::push_trial(&trial, &td).unwrap();
-                assert!(outcome.passed(), "{trial:?}: {outcome:?}");
-            }
-        }
+        assert_pushes_recovered(speed, 1.0, predicted);
     }
 }
 
