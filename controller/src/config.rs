@@ -117,10 +117,14 @@ impl Config {
     }
 
     /// The robot's Eq. 5 on the [`PlacementVelocity::Predicted`] velocity, with
-    /// [`GaitParams::predicted_placement_gains`](crate::gait::GaitParams) (README: "Predicted
-    /// foot placement").
+    /// [`GaitParams::predicted_placement_gains`](crate::gait::GaitParams), and a swing foot 4×
+    /// as stiff (k_p × 4, k_d × 2: the same damping ratio) that follows its target when a push
+    /// moves it (README: "Predicted foot placement"). The measured velocity's gains count on
+    /// the foot lagging its swinging target; with that lag gone the course falls.
     pub fn with_predicted_placement(mut self) -> Self {
         self.gait.placement_velocity = PlacementVelocity::Predicted;
+        self.gains.swing.kp *= 4.0;
+        self.gains.swing.kd *= 2.0;
         self
     }
 
@@ -270,6 +274,9 @@ mod tests {
         assert!((l.k_v / s.k_v - expected).abs() < 1e-12);
         assert!((l.k_p / s.k_p - expected).abs() < 1e-12);
         assert_eq!(l.k_i, s.k_i);
+        let swing = small.gains.swing;
+        assert_eq!(swing.kp, Config::paper().gains.swing.kp * 4.0);
+        assert_eq!(swing.kd, Config::paper().gains.swing.kd * 2.0);
     }
 
     #[test]

@@ -153,9 +153,9 @@ fn course_with_noise() {
 }
 
 /// The predicted placement (README: "Predicted foot placement"): flat ground at 0.1 and
-/// 0.3 m/s within 0.03 m/s (0.016 and 0.016; the measured placement: 0.064 at 0.1 m/s), and
+/// 0.3 m/s within 0.03 m/s (0.007 and 0.029; the measured placement: 0.064 at 0.1 m/s), and
 /// the 12 ±1 N·s pushes of `margins --placement predicted` recovered within 0.05 m/s from the
-/// 3rd touchdown (0.02–0.05; the measured placement: 0.09–0.27).
+/// 3rd touchdown (0.01–0.04; the measured placement: 0.09–0.27).
 #[test]
 fn predicted_placement_tracks_flat_speed_and_recovers_small_pushes() {
     let predicted = PlacementVelocity::Predicted;
