@@ -3,7 +3,7 @@
 //! §4.1 reads the estimated CoM velocity ([`PlacementVelocity::Measured`]). On the robot it
 //! swings within a step even when the gait is steady (0.22–0.40 m/s in a 0.3 m/s step): the
 //! swing leg and the torso trade angular momentum with the CoM. Eq. 5's target moves with it
-//! and the swing foot, chasing the target, lands up to 3 cm off it.
+//! and the swing foot, chasing the target, lands 1.8 cm short of it on average (s.d. 1.5 cm).
 //!
 //! [`PlacementVelocity::Predicted`] reads instead the velocity at the step's landing time,
 //! predicted by the linear inverted pendulum over the stance foot (ẍ = ω² x, ω² = g / h) from
