@@ -168,9 +168,9 @@ enum Command {
 /// `--placement`, shared by `walk`, `falls` and `margins`.
 #[derive(Debug, clap::Args)]
 struct PlacementArg {
-    /// The CoM velocity Eq. 5 places the foot for: measured (§4.1) | predicted (the
-    /// pendulum's at the landing time, with the gains of Config::with_predicted_placement;
-    /// `walk` needs --inprocess for it).
+    /// The CoM velocity Eq. 5 places the foot for: measured (§4.1) | predicted
+    /// (Config::with_predicted_placement: the pendulum's velocity at the landing time, its own
+    /// gains and a stiffer swing foot; `walk` needs --inprocess for it).
     #[arg(long, default_value = "measured")]
     placement: PlacementVelocity,
 }
@@ -195,7 +195,7 @@ fn main() -> ExitCode {
             placement,
             out,
         } => falls_runs(shifts, shift_step, first, seeds, noise_scale)
-            .and_then(|runs| falls(&scene, runs, (speed, duration), placement.placement, &out)),
+            .and_then(|runs| falls(&scene, runs, speed, duration, placement.placement, &out)),
         Command::Walk {
             scene,
             robot,
@@ -311,11 +311,11 @@ fn falls_runs(
     }
 }
 
-/// `slipwalk falls` at `(speed, duration)`.
 fn falls(
     scene: &str,
     runs: Runs,
-    (speed, duration): (f64, f64),
+    speed: f64,
+    duration: f64,
     placement: PlacementVelocity,
     out: &Path,
 ) -> Result<(), String> {
