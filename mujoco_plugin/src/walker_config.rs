@@ -6,11 +6,12 @@ use std::fmt;
 
 use slipwalk::Config;
 use slipwalk::hqp::QpBackend;
+use slipwalk::placement_velocity::PlacementVelocity;
 
 use crate::robot_preset::Robot;
 
 /// Every config key, in the order MuJoCo is told about them.
-pub const KEYS: [&str; 22] = [
+pub const KEYS: [&str; 23] = [
     "robot",
     "speed",
     "height",
@@ -33,6 +34,7 @@ pub const KEYS: [&str; 22] = [
     "imu_acc",
     "touch_r",
     "touch_l",
+    "placement",
 ];
 
 /// Sensor and joint names the instance reads (models/README.md's names by default).
@@ -58,6 +60,8 @@ pub struct WalkerConfig {
     /// Seed of the sensor noise (`crate::sensor_noise`); `None`: exact sensors.
     pub noise: Option<u64>,
     pub qp: QpBackend,
+    /// The velocity Eq. 5 reads ([`Config::with_predicted_placement`] for `Predicted`).
+    pub placement: PlacementVelocity,
     /// Table 3 gains, `None` = the preset's; order of `KEYS[6..16]`.
     pub gains: [Option<f64>; 10],
     pub names: Names,
@@ -147,6 +151,12 @@ impl WalkerConfig {
                 .parse()
                 .map_err(|_| error("qp", v, "must be active-set or clarabel"))?,
         };
+        let placement = match get("placement").trim() {
+            "" => PlacementVelocity::default(),
+            v => v
+                .parse()
+                .map_err(|_| error("placement", v, "must be measured or predicted"))?,
+        };
         let mut gains = [None; 10];
         for (g, key) in gains.iter_mut().zip(&KEYS[6..16]) {
             *g = opt(key, |v| v >= 0.0, ">= 0")?;
@@ -171,6 +181,7 @@ impl WalkerConfig {
             torque_limit: opt("torque_limit", |v| v > 0.0, "> 0 N·m")?,
             noise,
             qp,
+            placement,
             gains,
             names: Names {
                 joints,
@@ -205,6 +216,9 @@ impl WalkerConfig {
             Robot::Paper => Config::paper(),
             Robot::Large => Config::large(),
         };
+        if self.placement == PlacementVelocity::Predicted {
+            c = c.with_predicted_placement();
+        }
         c.backend = self.qp;
         if let Some(v) = self.speed {
             c.speed = v;
@@ -296,6 +310,15 @@ mod tests {
         assert_eq!(c.slip.com_height, 0.41);
         assert_eq!(c.gains.posture.kd, 7.0);
         assert_eq!(c.robot.torque_limit, 50.0);
+        // The predicted placement's preset, then a set swing gain over it.
+        let c = parse(&[("placement", "predicted"), ("swing_kp_z", "900")])
+            .unwrap()
+            .controller_config(4.874)
+            .unwrap();
+        let predicted = Config::paper().with_predicted_placement();
+        assert_eq!(c.gait, predicted.gait);
+        assert_eq!(c.gains.swing.kp[0], predicted.gains.swing.kp[0]);
+        assert_eq!(c.gains.swing.kp[1], 900.0);
     }
 
     #[test]
@@ -308,6 +331,7 @@ mod tests {
             ("noise", "-2"),
             ("robot", "huge"),
             ("qp", "osqp"),
+            ("placement", "capture"),
             ("joints", "a b"),
             ("imu_acc", "two names"),
             ("torque_limit", "0"),

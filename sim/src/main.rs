@@ -95,8 +95,8 @@ enum Command {
         out: Option<PathBuf>,
         /// Run the controller in this process on the robot's motors instead of the scene's
         /// slipwalk.walker MuJoCo plugin (the default; libslipwalk_mujoco.so next to this
-        /// binary or $SLIPWALK_MUJOCO_PLUGIN). Needed for --speed/--noise/--qp that differ
-        /// from the plugin's <config>.
+        /// binary or $SLIPWALK_MUJOCO_PLUGIN). Needed for --speed/--noise/--qp/--placement that
+        /// differ from the plugin's <config>.
         #[arg(long)]
         inprocess: bool,
         /// Render the run offscreen (EGL; Mesa's llvmpipe works without a GPU) to DIR/walk.gif
@@ -170,7 +170,8 @@ enum Command {
 struct PlacementArg {
     /// The CoM velocity Eq. 5 places the foot for: measured (§4.1) | predicted
     /// (Config::with_predicted_placement: the pendulum's velocity at the landing time, its own
-    /// gains and a stiffer swing foot; `walk` needs --inprocess for it).
+    /// gains and a stiffer swing foot; without --inprocess, `walk` needs the plugin's
+    /// `placement` config to agree).
     #[arg(long, default_value = "measured")]
     placement: PlacementVelocity,
 }

@@ -306,12 +306,6 @@ fn plugin_config(model: &MjModel, key: &str) -> String {
 
 /// The plugin runs with the scene's `<config>`: options it would have to know must agree.
 fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), WalkError> {
-    if options.placement != PlacementVelocity::Measured {
-        return Err(WalkError::Options(format!(
-            "--placement {} needs --inprocess: the plugin's <config> has no placement",
-            options.placement
-        )));
-    }
     let speed = plugin_config(model, "speed");
     let speed_value = if speed.is_empty() {
         0.3
@@ -328,6 +322,12 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
         QpBackend::default()
     } else {
         qp.parse().unwrap_or(options.qp)
+    };
+    let placement = plugin_config(model, "placement");
+    let placement_value = if placement.is_empty() {
+        PlacementVelocity::default()
+    } else {
+        placement.parse().unwrap_or(options.placement)
     };
     let robot = plugin_config(model, "robot");
     let mismatch = if speed_value != options.speed {
@@ -349,6 +349,11 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
         Some(format!(
             "--qp {:?} but the plugin's qp is {qp:?}",
             options.qp
+        ))
+    } else if placement_value != options.placement {
+        Some(format!(
+            "--placement {} but the plugin's placement is {placement:?}",
+            options.placement
         ))
     } else {
         options

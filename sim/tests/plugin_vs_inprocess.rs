@@ -3,19 +3,53 @@
 //! through the in-process controller give the same trajectory on flat ground, and the plugin
 //! hands the runner the same diagnostics (published in `plugin_state`).
 
-use slipwalk_sim::scene;
+use slipwalk::placement_velocity::PlacementVelocity;
+use slipwalk_sim::scene::{self, Scene};
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
+use slipwalk_tests::models_dir;
 
 #[test]
 fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
+    let flat = scene::resolve("flat").unwrap();
+    assert_plugin_matches_inprocess(flat, PlacementVelocity::Measured, 5.0);
+}
+
+/// The plugin's `<config key="placement" value="predicted"/>` is the in-process
+/// `--placement predicted`.
+#[test]
+fn plugin_and_inprocess_agree_with_the_predicted_placement() {
+    let models = models_dir();
+    let walker = std::fs::read_to_string(models.join("walker.xml")).unwrap();
+    let speed = r#"<config key="speed" value="0.3"/>"#;
+    assert!(walker.contains(speed));
+    let walker = walker.replace(speed, r#"<config key="placement" value="predicted"/>"#);
+    let dir = std::env::temp_dir().join(format!("slipwalk-predicted-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("walker.xml"), walker).unwrap();
+    let scene = format!(
+        "<mujoco model=\"flat_predicted\"><include file=\"{}\"/><include file=\"walker.xml\"/>\
+         <worldbody><geom type=\"plane\" size=\"0 0 0.05\"/></worldbody></mujoco>",
+        models.join("biped.xml").display()
+    );
+    let path = dir.join("scene.xml");
+    std::fs::write(&path, scene).unwrap();
+    let scene = scene::resolve(path.to_str().unwrap()).unwrap();
+    assert_plugin_matches_inprocess(scene, PlacementVelocity::Predicted, 3.0);
+}
+
+/// Both drivers walk `scene` for `duration` s: the same true state and torques to 1e-9, and the
+/// same diagnostics.
+fn assert_plugin_matches_inprocess(scene: Scene, placement: PlacementVelocity, duration: f64) {
     let options = |driver| WalkOptions {
         driver,
-        duration: 5.0,
-        ..WalkOptions::new(scene::resolve("flat").unwrap())
+        duration,
+        placement,
+        ..WalkOptions::new(scene.clone())
     };
     let plugin = walk::run(&options(Driver::Plugin)).unwrap();
     let inprocess = walk::run(&options(Driver::InProcess)).unwrap();
-    assert_eq!(plugin.ticks.len(), 2500, "the plugin run ended early");
+    let ticks = (duration / 0.002).round() as usize;
+    assert_eq!(plugin.ticks.len(), ticks, "the plugin run ended early");
     assert_eq!(plugin.ticks.len(), inprocess.ticks.len());
     let mut worst = 0.0_f64;
     for (p, i) in plugin.ticks.iter().zip(&inprocess.ticks) {
@@ -46,7 +80,7 @@ fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
     assert!(worst <= 1e-9, "largest difference {worst:e}");
     // The diagnostics the plugin published: the same touchdowns, spring and status per tick,
     // the same CoM reference and contact forces.
-    assert!(plugin.steps.len() > 15, "{} touchdowns", plugin.steps.len());
+    assert!(plugin.steps.len() > 10, "{} touchdowns", plugin.steps.len());
     assert_eq!(plugin.steps.len(), inprocess.steps.len());
     for (p, i) in plugin.steps.iter().zip(&inprocess.steps) {
         assert_eq!((p.n, p.time, p.stance), (i.n, i.time, i.stance));

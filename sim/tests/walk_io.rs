@@ -361,7 +361,7 @@ fn noise_scale_and_placement_are_checked() {
     };
     let message = walk::run(&plugin).unwrap_err().to_string();
     assert!(message.contains("--noise-scale 0.5"), "{message}");
-    // Nor can its <config> choose the placement velocity.
+    // Nor a placement its <config> does not set.
     let predicted = WalkOptions {
         noise_scale: 1.0,
         placement: PlacementVelocity::Predicted,
@@ -369,7 +369,7 @@ fn noise_scale_and_placement_are_checked() {
     };
     let message = walk::run(&predicted).unwrap_err().to_string();
     assert!(
-        message.contains("--placement predicted needs --inprocess"),
+        message.contains("--placement predicted but the plugin's placement is \"\""),
         "{message}"
     );
 }

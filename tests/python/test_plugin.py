@@ -63,6 +63,7 @@ BAD = [
     ("noise", "loud"),
     ("robot", "huge"),
     ("qp", "osqp"),
+    ("placement", "capture"),
     ("joints", "hip_r knee_r"),
     ("joints", "hip_r knee_r hip_l ankle"),
     ("imu_gyro", "no_such_gyro"),
