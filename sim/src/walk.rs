@@ -304,31 +304,29 @@ fn plugin_config(model: &MjModel, key: &str) -> String {
         .to_owned()
 }
 
+/// A plugin config value: `unset` when empty, `bad` when it does not parse (the plugin itself
+/// fails the compile on such a value).
+fn parsed_or<T: std::str::FromStr>(value: &str, unset: T, bad: T) -> T {
+    if value.is_empty() {
+        unset
+    } else {
+        value.parse().unwrap_or(bad)
+    }
+}
+
 /// The plugin runs with the scene's `<config>`: options it would have to know must agree.
 fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), WalkError> {
     let speed = plugin_config(model, "speed");
-    let speed_value = if speed.is_empty() {
-        0.3
-    } else {
-        speed.parse().unwrap_or(f64::NAN)
-    };
+    let speed_value = parsed_or(&speed, 0.3, f64::NAN);
     let noise = plugin_config(model, "noise");
     let noise_value = match noise.as_str() {
         "" | "off" => None,
         v => v.parse().ok(),
     };
     let qp = plugin_config(model, "qp");
-    let qp_value = if qp.is_empty() {
-        QpBackend::default()
-    } else {
-        qp.parse().unwrap_or(options.qp)
-    };
+    let qp_value = parsed_or(&qp, QpBackend::default(), options.qp);
     let placement = plugin_config(model, "placement");
-    let placement_value = if placement.is_empty() {
-        PlacementVelocity::default()
-    } else {
-        placement.parse().unwrap_or(options.placement)
-    };
+    let placement_value = parsed_or(&placement, PlacementVelocity::default(), options.placement);
     let robot = plugin_config(model, "robot");
     let mismatch = if speed_value != options.speed {
         Some(format!(
