@@ -600,7 +600,7 @@ impl Gait {
             .law
             .zeta(&StanceState::new(rel.x, rel.y, vx, v.y), s.time);
         let mut landing = (terms.com.position.x + zeta, v.x);
-        let late = s.time >= step.swing.duration();
+        let late = time_to_landing <= 0.0;
         // A recovery step ([`crate::recovery_step`]): a foothold within the reach of the hip
         // where it will be at the landing time, the CoM reference lowered as far as it needs.
         let mut lowering = 0.0;
@@ -608,7 +608,7 @@ impl Gait {
         step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
         if step.recovering && !late {
             let leg = Reach::new(recovery, self.leg_length);
-            let hip = terms.hip.x + v.x * (step.swing.duration() - s.time);
+            let hip = terms.hip.x + v.x * time_to_landing;
             let reach = leg.max_offset();
             landing.0 = landing.0.max(hip - reach).min(hip + reach);
             let hip_above_com = terms.hip.y - terms.com.position.y;
