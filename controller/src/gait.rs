@@ -31,7 +31,9 @@
 //! - **Recovery step**: a swing whose CoM velocity is more than
 //!   [`RecoveryParams::speed_error`] off the desired one (a push) lands within the leg's
 //!   reach of where the hip will be at the landing time, the CoM reference coming down as far
-//!   as that foothold needs ([`crate::recovery_step`]).
+//!   as that foothold needs after [`RecoveryParams::lowering_delay`]; the landing comes sooner
+//!   when the hip would otherwise leave the stance leg's reach first
+//!   ([`crate::recovery_step`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
@@ -593,6 +595,18 @@ impl Gait {
         // Eq. 5 from the estimated CoM state relative to the stance foot (§4.1).
         let rel = terms.com.position - step.foot;
         let v = terms.com.velocity;
+        let recovery = &self.params.recovery;
+        let leg = Reach::new(recovery, self.leg_length);
+        step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
+        if step.recovering && s.time < step.swing.duration() {
+            let leave = leg.time_to_leave(terms.hip.x, step.foot.x, v.x);
+            let earliest = self.params.min_swing_fraction * self.slip.t_swing;
+            let planned = step.swing.duration();
+            let landing = recovery.landing_time(s.time, planned, earliest, leave);
+            if landing < planned {
+                step.swing.retime(s.time, landing);
+            }
+        }
         let time_to_landing = step.swing.duration() - s.time;
         let placement = self.params.placement_velocity;
         let vx = placement.velocity(terms, step.foot, time_to_landing, self.slip.gravity);
@@ -602,18 +616,18 @@ impl Gait {
         let mut landing = (terms.com.position.x + zeta, v.x);
         let late = time_to_landing <= 0.0;
         // A recovery step ([`crate::recovery_step`]): a foothold within the reach of the hip
-        // where it will be at the landing time, the CoM reference lowered as far as it needs.
+        // where it will be at the landing time, the CoM reference lowered as far as it needs
+        // once the old stance foot has had time to lift off.
         let mut lowering = 0.0;
-        let recovery = &self.params.recovery;
-        step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
         if step.recovering && !late {
-            let leg = Reach::new(recovery, self.leg_length);
             let hip = terms.hip.x + v.x * time_to_landing;
             let reach = leg.max_offset();
             landing.0 = landing.0.max(hip - reach).min(hip + reach);
-            let hip_above_com = terms.hip.y - terms.com.position.y;
-            let hip_height = com.position.y + hip_above_com - step.foot.y;
-            lowering = (hip_height - leg.hip_height(landing.0 - hip)).max(0.0);
+            if s.time >= recovery.lowering_delay {
+                let hip_above_com = terms.hip.y - terms.com.position.y;
+                let hip_height = com.position.y + hip_above_com - step.foot.y;
+                lowering = (hip_height - leg.hip_height(landing.0 - hip)).max(0.0);
+            }
         }
         let rate = recovery.lowering_rate * self.slip.dt;
         let change = (lowering - step.lowering).clamp(-rate, rate);
@@ -756,11 +770,16 @@ mod tests {
     /// A gait at 0.3 m/s that stood, launched and began its first step (on the right foot) at
     /// the returned time, not late before it.
     fn first_step() -> (Gait, f64) {
+        first_step_with(GaitParams::default())
+    }
+
+    /// [`first_step`] with `params`.
+    fn first_step_with(params: GaitParams) -> (Gait, f64) {
         let stand = GaitParams::default().stand_time;
         let still = terms(0.0);
         let ahead = still.foot(Foot::Right).position.x - still.com.position.x;
         let v = ahead / (0.3 * SlipParams::walking_robot().foot.k_v);
-        let mut g = gait(0.3);
+        let mut g = gait_with(params, 0.3);
         for k in 0..=((stand + 0.01) / 0.002) as u32 {
             g.update(0.002 * f64::from(k), [true, true], &still);
             assert!(!g.late());
@@ -772,24 +791,49 @@ mod tests {
     }
 
     #[test]
-    fn a_pushed_swing_brings_the_com_down_toward_its_reach() {
-        let (g, start) = first_step();
+    fn a_pushed_swing_brings_the_com_down_toward_its_reach_after_the_delay() {
+        let mut params = GaitParams::default();
+        params.recovery.lowering_delay = 0.006;
+        let (g, start) = first_step_with(params);
         let (mut calm, mut pushed) = (g.clone(), g);
-        let rate = GaitParams::default().recovery.lowering_rate * 0.002;
-        for k in 1..=5 {
+        let rate = params.recovery.lowering_rate * 0.002;
+        let mut lowering_ticks = 0;
+        // The hip of `moving` stands 8 mm above the lowest one: four ticks of lowering.
+        for k in 1..=6 {
             let t = start + 0.002 * f64::from(k);
             let slow = calm.update(t, [true, false], &moving(0.0, 0.3)).unwrap();
             // 3 m/s: Eq. 5's foothold lies far beyond the 0.18 m the leg reaches with the hip
-            // down at 0.44 m, so the CoM reference comes down at the lowering rate.
+            // down at 0.44 m, so after the delay the CoM reference comes down at the rate.
             let fast = pushed.update(t, [true, false], &moving(0.0, 3.0)).unwrap();
             let lowered = slow.com.position.y - fast.com.position.y;
-            assert!(
-                (lowered - rate * f64::from(k)).abs() < 1e-12,
-                "{k}: {lowered}"
-            );
             let sink = slow.com.velocity.y - fast.com.velocity.y;
+            if pushed.phase_time() < params.recovery.lowering_delay {
+                assert!(lowered.abs() < 1e-12 && sink.abs() < 1e-9, "{k}: {lowered}");
+                continue;
+            }
+            lowering_ticks += 1;
+            let expected = rate * f64::from(lowering_ticks);
+            assert!((lowered - expected).abs() < 1e-12, "{k}: {lowered}");
             assert!((sink - rate / 0.002).abs() < 1e-9, "{k}: {sink}");
         }
+        assert_eq!(lowering_ticks, 4);
+    }
+
+    #[test]
+    fn a_pushed_swing_lands_before_the_hip_leaves_the_stance_legs_reach() {
+        let (g, start) = first_step();
+        let (mut calm, mut pushed) = (g.clone(), g);
+        let planned = calm.step.unwrap().swing.duration();
+        let t = start + 0.002;
+        calm.update(t, [true, false], &moving(0.0, 0.3));
+        pushed.update(t, [true, false], &moving(0.0, 3.0));
+        assert_eq!(calm.step.unwrap().swing.duration(), planned);
+        // At 3 m/s the hip leaves the reach at once: the landing moves to the earliest contact.
+        let params = GaitParams::default();
+        let earliest = params.min_swing_fraction * SlipParams::walking_robot().t_swing;
+        let landing = pushed.step.unwrap().swing.duration();
+        assert!(landing < planned, "{landing} of {planned}");
+        assert!((landing - earliest).abs() < 1e-12, "{landing}");
     }
 
     #[test]

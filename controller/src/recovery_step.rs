@@ -9,6 +9,16 @@
 //! reach of a leg whose hip has come down to [`RecoveryParams::min_hip_height`] and brings
 //! the CoM reference down as far as the chosen foothold needs (rate-limited), so the foot
 //! reaches the ground on time.
+//!
+//! Two more rules keep such a step within the stance leg's means:
+//! - **Timing** ([`landing_time`]): the swing lands [`RecoveryParams::landing_margin`] before
+//!   the hip, at its present speed, passes the stance foot's reach. A pushed CoM crosses the
+//!   stance foot at up to 1.7 m/s, and a swing timed for the unpushed step (0.22 s) landed
+//!   after the stance leg had run out of length.
+//! - **Lowering delay** ([`RecoveryParams::lowering_delay`]): the CoM reference comes down only
+//!   that long after the touchdown. Lowering at once asks the whole-body controller for §4.1's
+//!   −8 m/s² limit of CoM acceleration, which leaves 9 N on the new stance foot: the old one,
+//!   still under load, never lifts off, or the torso pitches over.
 
 /// When and how far a swing becomes a recovery step (our choices; the paper gives none).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +32,12 @@ pub struct RecoveryParams {
     pub min_hip_height: f64,
     /// Rate at which the CoM reference comes down (and back), m/s.
     pub lowering_rate: f64,
+    /// Time after the touchdown before the CoM reference comes down, s.
+    pub lowering_delay: f64,
+    /// How long before the hip passes the stance foot's reach the swing lands, s.
+    pub landing_margin: f64,
+    /// Shortest time from now to a moved landing, s.
+    pub min_time_to_landing: f64,
 }
 
 impl Default for RecoveryParams {
@@ -31,6 +47,9 @@ impl Default for RecoveryParams {
             leg_fraction: 0.95,
             min_hip_height: 0.88,
             lowering_rate: 1.0,
+            lowering_delay: 0.1,
+            landing_margin: 0.03,
+            min_time_to_landing: 0.06,
         }
     }
 }
@@ -43,15 +62,31 @@ impl RecoveryParams {
             && self.lowering_rate.is_finite()
             && self.min_hip_height > 0.0
             && self.min_hip_height < self.leg_fraction
-            && self.leg_fraction <= 1.0;
+            && self.leg_fraction <= 1.0
+            && (0.0..f64::INFINITY).contains(&self.lowering_delay)
+            && (0.0..f64::INFINITY).contains(&self.landing_margin)
+            && self.min_time_to_landing > 0.0
+            && self.min_time_to_landing.is_finite();
         if ok {
             Ok(())
         } else {
             Err(format!(
-                "needs speed_error > 0, lowering_rate > 0 and 0 < min_hip_height < \
-                 leg_fraction <= 1, got {self:?}"
+                "needs speed_error > 0, lowering_rate > 0, 0 < min_hip_height < \
+                 leg_fraction <= 1, finite lowering_delay and landing_margin >= 0 and a finite \
+                 min_time_to_landing > 0, got {self:?}"
             ))
         }
+    }
+
+    /// A recovery step's landing time, s after lift-off: `planned`, or
+    /// [`RecoveryParams::landing_margin`] before the hip leaves the stance leg's reach,
+    /// `leave` s from `now`, if that comes sooner; but no sooner than `earliest` after
+    /// lift-off nor [`RecoveryParams::min_time_to_landing`] from now.
+    pub fn landing_time(&self, now: f64, planned: f64, earliest: f64, leave: f64) -> f64 {
+        let quick = (now + leave - self.landing_margin)
+            .max(earliest)
+            .max(now + self.min_time_to_landing);
+        planned.min(quick)
     }
 }
 
@@ -79,6 +114,16 @@ impl Reach {
             .sqrt()
     }
 
+    /// Time until the hip at `hip_x` (m), moving at `vx` (m/s), is [`Reach::max_offset`] past
+    /// the stance foot at `foot_x`, ahead of it moving forward and behind it moving back, s:
+    /// negative once past, infinite at rest.
+    pub fn time_to_leave(&self, hip_x: f64, foot_x: f64, vx: f64) -> f64 {
+        if vx == 0.0 {
+            return f64::INFINITY;
+        }
+        (foot_x + self.max_offset().copysign(vx) - hip_x) / vx
+    }
+
     /// The highest hip height above the landing (m) from which a foothold `offset` m ahead
     /// of (or behind) the hip is within reach.
     pub fn hip_height(&self, offset: f64) -> f64 {
@@ -103,5 +148,43 @@ mod tests {
         assert!((reach.hip_height(-d) - (0.475f64.powi(2) - d * d).sqrt()).abs() < 1e-12);
         // Beyond the reach the hip cannot come lower than its minimum.
         assert_eq!(reach.hip_height(0.3), 0.44);
+    }
+
+    #[test]
+    fn the_hip_leaves_the_reach_ahead_or_behind_the_stance_foot() {
+        let reach = Reach::new(&RecoveryParams::default(), 0.5);
+        let r = reach.max_offset();
+        assert!((reach.time_to_leave(0.1, 0.0, 1.0) - (r - 0.1)).abs() < 1e-12);
+        assert!((reach.time_to_leave(-0.1, 0.0, -0.5) - (r - 0.1) / 0.5).abs() < 1e-12);
+        assert!(reach.time_to_leave(r + 0.01, 0.0, 1.0) < 0.0);
+        assert_eq!(reach.time_to_leave(0.1, 0.0, 0.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn a_recovery_step_lands_before_the_hip_leaves_the_reach_within_its_bounds() {
+        let p = RecoveryParams::default();
+        // Leaving late: the planned landing stands.
+        assert_eq!(p.landing_time(0.1, 0.22, 0.15, 0.5), 0.22);
+        // Leaving in 0.12 s: landing 0.03 s before, at 0.19 s.
+        assert!((p.landing_time(0.1, 0.22, 0.15, 0.12) - 0.19).abs() < 1e-12);
+        // Past the reach: no sooner than 0.06 s from now, nor than the earliest contact.
+        assert!((p.landing_time(0.1, 0.22, 0.15, -0.1) - 0.16).abs() < 1e-12);
+        assert!((p.landing_time(0.02, 0.22, 0.15, -0.1) - 0.15).abs() < 1e-12);
+        for bad in [
+            RecoveryParams {
+                min_time_to_landing: 0.0,
+                ..p
+            },
+            RecoveryParams {
+                landing_margin: f64::NAN,
+                ..p
+            },
+            RecoveryParams {
+                lowering_delay: -0.1,
+                ..p
+            },
+        ] {
+            assert!(bad.validate().is_err(), "{bad:?}");
+        }
     }
 }

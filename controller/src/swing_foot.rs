@@ -29,6 +29,8 @@ pub struct SwingFoot {
     clearance: f64,
     duration: f64,
     late_speed: f64,
+    /// The time and the blend's phase at the last [`SwingFoot::retime`] (0, 0 until one).
+    retimed: (f64, f64),
 }
 
 /// Minimum-jerk blend s ↦ 10s³ − 15s⁴ + 6s⁵ and its first two derivatives in s.
@@ -65,6 +67,7 @@ impl SwingFoot {
             clearance,
             duration: duration.max(1e-3),
             late_speed,
+            retimed: (0.0, 0.0),
         }
     }
 
@@ -73,11 +76,33 @@ impl SwingFoot {
         self.duration
     }
 
+    /// Moves the landing time to `duration` s after lift-off, from `t` on (a recovery step's
+    /// timing, [`crate::recovery_step::landing_time`]): the blend's phase goes on from where
+    /// it is at `t` and reaches 1 at the new landing time, so the target stays continuous.
+    /// `duration` must lie after `t`.
+    pub fn retime(&mut self, t: f64, duration: f64) {
+        debug_assert!(duration > t, "{duration} after {t}");
+        self.retimed = (t, self.phase(t)[0].clamp(0.0, 1.0));
+        self.duration = duration;
+    }
+
+    /// The blend's phase at `t` and its first two rates, 1/s and 1/s²: `t/T`, `1/T` and
+    /// `1/T²` until a retime.
+    fn phase(&self, t: f64) -> [f64; 3] {
+        let (t0, s0) = self.retimed;
+        let (left, remaining) = (1.0 - s0, self.duration - t0);
+        [
+            s0 + left * (t - t0) / remaining,
+            left / remaining,
+            left * left / (remaining * remaining),
+        ]
+    }
+
     /// The target at `t` s after lift-off, landing `target_x` (world x, moving with the CoM at
     /// `target_vx`).
     pub fn at(&self, t: f64, target_x: f64, target_vx: f64) -> Waypoint {
-        let s = (t / self.duration).clamp(0.0, 1.0);
-        let (inv, inv2) = (1.0 / self.duration, 1.0 / (self.duration * self.duration));
+        let [s, inv, inv2] = self.phase(t);
+        let s = s.clamp(0.0, 1.0);
         let [b, db, ddb] = blend(s);
         let [h, dh, ddh] = bump(s);
         let dx = target_x - self.start.x;
@@ -123,10 +148,32 @@ mod tests {
     }
 
     #[test]
+    fn a_retimed_swing_goes_on_from_where_it_is_and_lands_at_the_new_time() {
+        let planned = SwingFoot::new(Vector2::new(-0.1, 0.0), 0.0, 0.06, 0.25, 0.3);
+        let mut quick = planned;
+        quick.retime(0.08, 0.18);
+        assert_eq!(quick.duration(), 0.18);
+        let (before, after) = (planned.at(0.08, 0.1, 0.0), quick.at(0.08, 0.1, 0.0));
+        assert!((before.position - after.position).norm() < 1e-12);
+        // The rest of the blend runs in 0.10 s instead of 0.17 s.
+        let ratio = 0.17 / 0.10;
+        assert!((after.velocity.x - ratio * before.velocity.x).abs() < 1e-12);
+        let w = quick.at(0.18, 0.1, 0.0);
+        assert!((w.position - Vector2::new(0.1, 0.0)).norm() < 1e-12);
+        assert!(w.velocity.norm() < 1e-12);
+        assert_eq!(quick.at(0.2, 0.1, 0.0).velocity.y, -0.3);
+        // A swing never retimed is the plain blend over its duration.
+        let mut same = planned;
+        same.retime(0.0, 0.25);
+        assert_eq!(same.at(0.1, 0.1, 0.0), planned.at(0.1, 0.1, 0.0));
+    }
+
+    #[test]
     fn velocity_and_acceleration_are_the_derivatives() {
-        let swing = SwingFoot::new(Vector2::new(-0.08, 0.02), 0.0, 0.05, 0.24, 0.3);
+        let mut swing = SwingFoot::new(Vector2::new(-0.08, 0.02), 0.0, 0.05, 0.3, 0.3);
+        swing.retime(0.05, 0.24);
         let h = 1e-6;
-        for k in 1..24 {
+        for k in 6..24 {
             let t = 0.01 * f64::from(k);
             let (a, b) = (swing.at(t - h, 0.04, 0.0), swing.at(t + h, 0.04, 0.0));
             let w = swing.at(t, 0.04, 0.0);
