@@ -157,6 +157,12 @@ enum Command {
         /// Noise seeds per step height and direction.
         #[arg(long, default_value_t = 8)]
         seeds: u64,
+        /// Push times as fractions of the stance, comma-separated, each in [0, 1).
+        #[arg(long, value_delimiter = ',', default_value = "0.1,0.4,0.7")]
+        fractions: Vec<f64>,
+        /// Push magnitudes (N·s, each tried forward and backward), comma-separated, each > 0.
+        #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,7.5,10")]
+        impulses: Vec<f64>,
         #[command(flatten)]
         placement: PlacementArg,
         /// Output directory.
@@ -181,9 +187,20 @@ fn main() -> ExitCode {
         Command::Slip { steps, out } => slip(steps, &out),
         Command::Margins {
             seeds,
+            fractions,
+            impulses,
             placement,
             out,
-        } => margins(seeds, placement.placement, &out),
+        } => margins(
+            margins::MarginPlan {
+                seeds,
+                fractions,
+                impulses,
+                placement: placement.placement,
+                ..Default::default()
+            },
+            &out,
+        ),
         Command::Falls {
             scene,
             seeds,
@@ -274,13 +291,9 @@ fn walk_cli(options: &WalkOptions, ground_truth: bool, out: &Path) -> Result<(),
     Ok(())
 }
 
-fn margins(seeds: u64, placement: PlacementVelocity, out: &Path) -> Result<(), String> {
+fn margins(plan: margins::MarginPlan, out: &Path) -> Result<(), String> {
+    plan.validate()?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let plan = margins::MarginPlan {
-        seeds,
-        placement,
-        ..Default::default()
-    };
     let report = margins::run_margins(&plan, out, |done, total| {
         eprint!("\rslipwalk margins: {done}/{total} runs");
     })

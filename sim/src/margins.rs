@@ -214,6 +214,19 @@ impl Default for MarginPlan {
     }
 }
 
+impl MarginPlan {
+    /// Checks the push times (fractions of the stance in [0, 1)) and magnitudes (> 0).
+    pub fn validate(&self) -> Result<(), String> {
+        if let Some(f) = self.fractions.iter().find(|f| !(0.0..1.0).contains(*f)) {
+            return Err(format!("--fractions: {f} is not in [0, 1)"));
+        }
+        if let Some(i) = self.impulses.iter().find(|i| !(i.is_finite() && **i > 0.0)) {
+            return Err(format!("--impulses: {i} is not a finite impulse > 0"));
+        }
+        Ok(())
+    }
+}
+
 fn cell(passed: bool) -> String {
     (if passed { "pass" } else { "fall" }).into()
 }
@@ -381,6 +394,24 @@ mod tests {
         assert!((p.time - 1.65).abs() < 1e-12);
         assert_eq!((p.impulse, p.duration), (-2.0, 0.1));
         assert!(push_for(&trial, &td[..6]).is_none());
+    }
+
+    #[test]
+    fn push_times_and_magnitudes_are_checked() {
+        assert!(MarginPlan::default().validate().is_ok());
+        for (fractions, impulses, bad) in [
+            (vec![0.1, 1.0], vec![5.0], "--fractions: 1"),
+            (vec![-0.1], vec![5.0], "--fractions: -0.1"),
+            (vec![0.5], vec![0.0], "--impulses: 0"),
+            (vec![0.5], vec![f64::NAN], "--impulses: NaN"),
+        ] {
+            let plan = MarginPlan {
+                fractions,
+                impulses,
+                ..Default::default()
+            };
+            assert!(plan.validate().unwrap_err().starts_with(bad), "{bad}");
+        }
     }
 
     #[test]
