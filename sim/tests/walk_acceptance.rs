@@ -18,7 +18,7 @@
 use slipwalk::Config;
 use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::fall_cause::{FallsPlan, Runs, run_falls};
-use slipwalk_sim::margins::{self, PushTrial};
+use slipwalk_sim::margins::{self, PushOutcome, PushTrial};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions, WalkRun};
 
@@ -75,8 +75,8 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.46 m (mean 0.282 m/s) with a max \
-            touchdown speed error of 0.504 m/s (0.80 m/s off the second stair down; 73 of 82 \
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.56 m (mean 0.288 m/s) with a max \
+            touchdown speed error of 0.504 m/s (0.80 m/s off the second stair down; 77 of 82 \
             touchdowns within 0.16 m/s; over noise seeds 1-40 the median run's max is 0.248)"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
@@ -92,8 +92,8 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 9 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 3 that walk leave \
-            touchdown speed errors of 0.28-0.61 m/s from the 3rd touchdown on, and even ±1 N·s \
+#[ignore = "measured: 6 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 6 that walk leave \
+            touchdown speed errors of 0.28-0.45 m/s from the 3rd touchdown on, and even ±1 N·s \
             0.09-0.27 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
@@ -103,6 +103,16 @@ fn pushes_in_single_support() {
 
 /// ±`magnitude` N·s at 0.1, 0.4 and 0.7 of the stance (`margins`): no fall, and recovered.
 fn assert_pushes_recovered(speed: f64, magnitude: f64, placement: PlacementVelocity) {
+    assert_pushes(speed, magnitude, placement, PushOutcome::passed);
+}
+
+/// ±`magnitude` N·s at 0.1, 0.4 and 0.7 of the stance (`margins`): every outcome `ok`.
+fn assert_pushes(
+    speed: f64,
+    magnitude: f64,
+    placement: PlacementVelocity,
+    ok: impl Fn(&PushOutcome) -> bool,
+) {
     let td = margins::touchdowns(speed, placement).unwrap();
     for fraction in [0.1, 0.4, 0.7] {
         for impulse in [magnitude, -magnitude] {
@@ -113,8 +123,20 @@ fn assert_pushes_recovered(speed: f64, magnitude: f64, placement: PlacementVeloc
                 placement,
             };
             let outcome = margins::push_trial(&trial, &td).unwrap();
-            assert!(outcome.passed(), "{trial:?}: {outcome:?}");
+            assert!(ok(&outcome), "{trial:?}: {outcome:?}");
         }
+    }
+}
+
+/// The recovery steps' floor (README "Margins"): no fall of the 12 ±2 N·s cases with the
+/// default placement (±3 N·s: 1 falls) nor of the 12 ±4 N·s ones with the predicted placement
+/// (±5 N·s: 2 fall; before the recovery step's timing and lowering delay, 3 of the ±4 N·s).
+#[test]
+fn recovery_steps_keep_pushed_robots_standing() {
+    let standing = |o: &PushOutcome| !o.fell;
+    for speed in [0.1, 0.3] {
+        assert_pushes(speed, 2.0, PlacementVelocity::Measured, standing);
+        assert_pushes(speed, 4.0, PlacementVelocity::Predicted, standing);
     }
 }
 
