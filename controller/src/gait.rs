@@ -598,6 +598,8 @@ impl Gait {
         let recovery = &self.params.recovery;
         let leg = Reach::new(recovery, self.leg_length);
         step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
+        // A recovery step lands before the hip leaves the stance leg's reach
+        // ([`RecoveryParams::landing_time`]); its landing only ever moves earlier.
         if step.recovering && s.time < step.swing.duration() {
             let leave = leg.time_to_leave(terms.hip.x, step.foot.x, v.x);
             let earliest = self.params.min_swing_fraction * self.slip.t_swing;
