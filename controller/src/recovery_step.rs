@@ -11,10 +11,10 @@
 //! reaches the ground on time.
 //!
 //! Two more rules keep such a step within the stance leg's means:
-//! - **Timing** ([`landing_time`]): the swing lands [`RecoveryParams::landing_margin`] before
-//!   the hip, at its present speed, passes the stance foot's reach. A pushed CoM crosses the
-//!   stance foot at up to 1.7 m/s, and a swing timed for the unpushed step (0.22 s) landed
-//!   after the stance leg had run out of length.
+//! - **Timing** ([`RecoveryParams::landing_time`]): the swing lands
+//!   [`RecoveryParams::landing_margin`] before the hip, at its present speed, passes the
+//!   stance foot's reach. A pushed CoM crosses the stance foot at up to 1.7 m/s, and a swing
+//!   timed for the unpushed step (0.22 s) landed after the stance leg had run out of length.
 //! - **Lowering delay** ([`RecoveryParams::lowering_delay`]): the CoM reference comes down only
 //!   that long after the touchdown. Lowering at once asks the whole-body controller for §4.1's
 //!   −8 m/s² limit of CoM acceleration, which leaves 9 N on the new stance foot: the old one,

@@ -77,9 +77,9 @@ impl SwingFoot {
     }
 
     /// Moves the landing time to `duration` s after lift-off, from `t` on (a recovery step's
-    /// timing, [`crate::recovery_step::landing_time`]): the blend's phase goes on from where
-    /// it is at `t` and reaches 1 at the new landing time, so the target stays continuous.
-    /// `duration` must lie after `t`.
+    /// timing, [`crate::recovery_step::RecoveryParams::landing_time`]): the blend's phase goes
+    /// on from where it is at `t` and reaches 1 at the new landing time, so the target stays
+    /// continuous. `duration` must lie after `t`.
     pub fn retime(&mut self, t: f64, duration: f64) {
         debug_assert!(duration > t, "{duration} after {t}");
         self.retimed = (t, self.phase(t)[0].clamp(0.0, 1.0));
