@@ -157,12 +157,14 @@ enum Command {
         /// Noise seeds per step height and direction.
         #[arg(long, default_value_t = 8)]
         seeds: u64,
-        /// Push times as fractions of the stance, comma-separated, each in [0, 1).
-        #[arg(long, value_delimiter = ',', default_value = "0.1,0.4,0.7")]
-        fractions: Vec<f64>,
-        /// Push magnitudes (N·s, each tried forward and backward), comma-separated, each > 0.
-        #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,7.5,10")]
-        impulses: Vec<f64>,
+        /// Push times as fractions of the stance, comma-separated, each in [0, 1) [default:
+        /// 0.1,0.4,0.7, `MarginPlan::default`].
+        #[arg(long, value_delimiter = ',')]
+        fractions: Option<Vec<f64>>,
+        /// Push magnitudes (N·s, each tried forward and backward), comma-separated, each > 0
+        /// [default: 1,2,3,4,5,7.5,10, `MarginPlan::default`].
+        #[arg(long, value_delimiter = ',')]
+        impulses: Option<Vec<f64>>,
         #[command(flatten)]
         placement: PlacementArg,
         /// Output directory.
@@ -191,16 +193,19 @@ fn main() -> ExitCode {
             impulses,
             placement,
             out,
-        } => margins(
-            margins::MarginPlan {
-                seeds,
-                fractions,
-                impulses,
-                placement: placement.placement,
-                ..Default::default()
-            },
-            &out,
-        ),
+        } => {
+            let default = margins::MarginPlan::default();
+            margins(
+                margins::MarginPlan {
+                    seeds,
+                    fractions: fractions.unwrap_or(default.fractions),
+                    impulses: impulses.unwrap_or(default.impulses),
+                    placement: placement.placement,
+                    ..default
+                },
+                &out,
+            )
+        }
         Command::Falls {
             scene,
             seeds,
