@@ -32,8 +32,8 @@
 //!   [`RecoveryParams::speed_error`] off the desired one (a push) lands within the leg's
 //!   reach of where the hip will be at the landing time, the CoM reference coming down as far
 //!   as that foothold needs after [`RecoveryParams::lowering_delay`]; the landing comes sooner
-//!   when the hip would otherwise leave the stance leg's reach first
-//!   ([`crate::recovery_step`]).
+//!   when the hip would otherwise leave the stance leg's reach first, and its ticks do not
+//!   add to Eq. 5's position integral ([`crate::recovery_step`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
@@ -444,7 +444,11 @@ impl Gait {
                 if ready && step.contact_ticks >= self.params.contact_debounce {
                     self.begin_step(swing, terms);
                 } else {
-                    self.position_error += (terms.com.velocity.x - step.law.desired_vx) * dt;
+                    // A push is not a lag behind the schedule: a recovery step leaves Eq. 5's
+                    // position integral as it was (see `crate::recovery_step`).
+                    if !step.recovering {
+                        self.position_error += (terms.com.velocity.x - step.law.desired_vx) * dt;
+                    }
                     match step.reference.tick() {
                         Ok(sample) => step.sample = sample,
                         Err(_) => {
@@ -836,6 +840,36 @@ mod tests {
         let landing = pushed.step.unwrap().swing.duration();
         assert!(landing < planned, "{landing} of {planned}");
         assert!((landing - earliest).abs() < 1e-12, "{landing}");
+    }
+
+    #[test]
+    fn a_pushed_swing_leaves_the_position_integral_as_it_was() {
+        let (mut g, start) = first_step();
+        // `first_step` hands over at a speed far above the desired one: start from a calm step.
+        let step = g.step.as_mut().unwrap();
+        step.recovering = false;
+        let desired = step.law.desired_vx;
+        let (mut calm, mut pushed) = (g.clone(), g);
+        let before = calm.position_error;
+        let mut flagged = None;
+        for k in 1..=20 {
+            let t = start + 0.002 * f64::from(k);
+            calm.update(t, [true, false], &moving(0.0, desired + 0.2));
+            pushed.update(t, [true, false], &moving(0.0, desired + 1.2));
+            // The tick that finds the push still integrates it; the ones after do not.
+            flagged.get_or_insert(pushed.position_error);
+        }
+        // 0.2 m/s ahead is within the recovery gate: it integrates.
+        assert!(!calm.step.unwrap().recovering);
+        let ahead = calm.position_error - before;
+        assert!(
+            (ahead - 20.0 * 0.002 * 0.2).abs() < 0.002 * 0.2 + 1e-12,
+            "{ahead}"
+        );
+        assert!(pushed.step.unwrap().recovering);
+        let flagged = flagged.unwrap();
+        assert!((flagged - before - 0.002 * 1.2).abs() < 1e-12, "{flagged}");
+        assert_eq!(pushed.position_error, flagged);
     }
 
     #[test]

@@ -19,6 +19,13 @@
 //!   that long after the touchdown. Lowering at once asks the whole-body controller for §4.1's
 //!   −8 m/s² limit of CoM acceleration, which leaves 9 N on the new stance foot: the old one,
 //!   still under load, never lifts off, or the torso pitches over.
+//!
+//! A recovery step also leaves Eq. 5's position integral `∫V_x dt − ∫V_x^d dt` as it was: the
+//! walk re-anchors its schedule where the push has put it. With the push's displacement
+//! integrated, the K_Ix term walked it off at the wrong speed: after +5 N·s at 0.3 m/s (the
+//! predicted placement) the touchdowns ran at 0.14–0.27 m/s for 6 s once the steps had
+//! recovered, and from 2 s after the 12 ±3 N·s pushes they were up to 0.097 m/s off (now
+//! ≤ 0.020).
 
 /// When and how far a swing becomes a recovery step (our choices; the paper gives none).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -190,6 +190,49 @@ fn predicted_placement_tracks_flat_speed_and_recovers_small_pushes() {
     }
 }
 
+/// A push moves the walk off its schedule, and the walk stays there (a recovery step leaves
+/// Eq. 5's position integral as it was): with the predicted placement, after each of the 12
+/// ±3 N·s pushes every touchdown from 2 s on is within 0.03 m/s of the desired speed (≤ 0.020
+/// measured; with the push's displacement integrated, up to 0.097 while the K_Ix term walked
+/// it off).
+#[test]
+fn pushed_walks_settle_at_the_desired_speed() {
+    let placement = PlacementVelocity::Predicted;
+    for speed in [0.1, 0.3] {
+        let td = margins::touchdowns(speed, placement).unwrap();
+        for fraction in [0.1, 0.4, 0.7] {
+            for impulse in [3.0, -3.0] {
+                let trial = PushTrial {
+                    speed,
+                    fraction,
+                    impulse,
+                    placement,
+                };
+                let push = margins::push_for(&trial, &td).unwrap();
+                let run = walk("push", speed, |o| {
+                    o.duration = 10.0;
+                    o.pushes = vec![push];
+                    o.placement = placement;
+                });
+                assert_walked(&run);
+                let settled: Vec<f64> = run
+                    .steps
+                    .iter()
+                    .filter(|s| s.time > push.time + 2.0)
+                    .map(|s| (s.com_vel[0] - speed).abs())
+                    .collect();
+                let worst = settled.iter().copied().fold(0.0, f64::max);
+                assert!(
+                    settled.len() > 20,
+                    "{trial:?}: {} touchdowns",
+                    settled.len()
+                );
+                assert!(worst <= 0.03, "{trial:?}: {worst} m/s off");
+            }
+        }
+    }
+}
+
 #[test]
 fn large_robot_course() {
     let run = walk("large/course", 0.3, |_| {});
