@@ -75,8 +75,8 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.56 m (mean 0.288 m/s) with a max \
-            touchdown speed error of 0.504 m/s (0.80 m/s off the second stair down; 77 of 82 \
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.46 m (mean 0.282 m/s) with a max \
+            touchdown speed error of 0.504 m/s (0.80 m/s off the second stair down; 79 of 82 \
             touchdowns within 0.16 m/s; over noise seeds 1-40 the median run's max is 0.248)"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
@@ -92,9 +92,9 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 6 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 6 that walk leave \
-            touchdown speed errors of 0.28-0.45 m/s from the 3rd touchdown on, and even ±1 N·s \
-            0.09-0.27 m/s (`slipwalk margins`)"]
+#[ignore = "measured: 5 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 7 that walk leave \
+            touchdown speed errors of 0.17-0.30 m/s from the 3rd touchdown on, and even ±1 N·s \
+            0.09-0.26 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         assert_pushes_recovered(speed, 5.0, PlacementVelocity::Measured);
@@ -177,7 +177,7 @@ fn course_with_noise() {
 /// The predicted placement (README: "Predicted foot placement"): flat ground at 0.1 and
 /// 0.3 m/s within 0.03 m/s (0.007 and 0.029; the measured placement: 0.064 at 0.1 m/s), and
 /// the 12 ±1 N·s pushes of `margins --placement predicted` recovered within 0.05 m/s from the
-/// 3rd touchdown (0.01–0.04; the measured placement: 0.09–0.27).
+/// 3rd touchdown (0.01–0.04; the measured placement: 0.09–0.26).
 #[test]
 fn predicted_placement_tracks_flat_speed_and_recovers_small_pushes() {
     let predicted = PlacementVelocity::Predicted;
