@@ -114,23 +114,32 @@ fn assert_pushes(
     ok: impl Fn(&PushOutcome) -> bool,
 ) {
     let td = margins::touchdowns(speed, placement).unwrap();
-    for fraction in [0.1, 0.4, 0.7] {
-        for impulse in [magnitude, -magnitude] {
-            let trial = PushTrial {
-                speed,
-                fraction,
-                impulse,
-                placement,
-            };
-            let outcome = margins::push_trial(&trial, &td).unwrap();
-            assert!(ok(&outcome), "{trial:?}: {outcome:?}");
-        }
+    for trial in push_cases(speed, magnitude, placement) {
+        let outcome = margins::push_trial(&trial, &td).unwrap();
+        assert!(ok(&outcome), "{trial:?}: {outcome:?}");
     }
+}
+
+/// The 6 cases of `margins`' push table row: ±`magnitude` N·s at 0.1, 0.4 and 0.7 of the stance.
+fn push_cases(
+    speed: f64,
+    magnitude: f64,
+    placement: PlacementVelocity,
+) -> impl Iterator<Item = PushTrial> {
+    [0.1, 0.4, 0.7].into_iter().flat_map(move |fraction| {
+        [magnitude, -magnitude].map(|impulse| PushTrial {
+            speed,
+            fraction,
+            impulse,
+            placement,
+        })
+    })
 }
 
 /// The recovery steps' floor (README "Margins"): no fall of the 12 ±2 N·s cases with the
 /// default placement (±3 N·s: 1 falls) nor of the 12 ±4 N·s ones with the predicted placement
-/// (±5 N·s: 2 fall; before the recovery step's timing and lowering delay, 3 of the ±4 N·s).
+/// (±5 N·s: 4 fall, 2 before the recovery step's position-integral rule; before its timing
+/// and lowering delay, 3 of the ±4 N·s fell).
 #[test]
 fn recovery_steps_keep_pushed_robots_standing() {
     let standing = |o: &PushOutcome| !o.fell;
@@ -200,35 +209,27 @@ fn pushed_walks_settle_at_the_desired_speed() {
     let placement = PlacementVelocity::Predicted;
     for speed in [0.1, 0.3] {
         let td = margins::touchdowns(speed, placement).unwrap();
-        for fraction in [0.1, 0.4, 0.7] {
-            for impulse in [3.0, -3.0] {
-                let trial = PushTrial {
-                    speed,
-                    fraction,
-                    impulse,
-                    placement,
-                };
-                let push = margins::push_for(&trial, &td).unwrap();
-                let run = walk("push", speed, |o| {
-                    o.duration = 10.0;
-                    o.pushes = vec![push];
-                    o.placement = placement;
-                });
-                assert_walked(&run);
-                let settled: Vec<f64> = run
-                    .steps
-                    .iter()
-                    .filter(|s| s.time > push.time + 2.0)
-                    .map(|s| (s.com_vel[0] - speed).abs())
-                    .collect();
-                let worst = settled.iter().copied().fold(0.0, f64::max);
-                assert!(
-                    settled.len() > 20,
-                    "{trial:?}: {} touchdowns",
-                    settled.len()
-                );
-                assert!(worst <= 0.03, "{trial:?}: {worst} m/s off");
-            }
+        for trial in push_cases(speed, 3.0, placement) {
+            let push = margins::push_for(&trial, &td).unwrap();
+            let run = walk("push", speed, |o| {
+                o.duration = 10.0;
+                o.pushes = vec![push];
+                o.placement = placement;
+            });
+            assert_walked(&run);
+            let settled: Vec<f64> = run
+                .steps
+                .iter()
+                .filter(|s| s.time > push.time + 2.0)
+                .map(|s| (s.com_vel[0] - speed).abs())
+                .collect();
+            let worst = settled.iter().copied().fold(0.0, f64::max);
+            assert!(
+                settled.len() > 20,
+                "{trial:?}: {} touchdowns",
+                settled.len()
+            );
+            assert!(worst <= 0.03, "{trial:?}: {worst} m/s off");
         }
     }
 }
