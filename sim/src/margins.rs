@@ -233,6 +233,24 @@ fn cell(passed: bool) -> String {
 
 /// Runs `plan` (scenes written to `dir`) and returns the report as Markdown; `progress(done,
 /// total)` after each run.
+/// The trials of one row of the push table: ±`magnitude` N·s at each of `fractions` of the
+/// stance, in the table's column order.
+pub fn push_row(
+    speed: f64,
+    magnitude: f64,
+    fractions: &[f64],
+    placement: PlacementVelocity,
+) -> impl Iterator<Item = PushTrial> + '_ {
+    fractions.iter().flat_map(move |&fraction| {
+        [magnitude, -magnitude].map(|impulse| PushTrial {
+            speed,
+            fraction,
+            impulse,
+            placement,
+        })
+    })
+}
+
 pub fn run_margins(
     plan: &MarginPlan,
     dir: &Path,
@@ -248,17 +266,8 @@ pub fn run_margins(
     let mut trials = Vec::new();
     for (k, &speed) in plan.speeds.iter().enumerate() {
         for &magnitude in &plan.impulses {
-            for &fraction in &plan.fractions {
-                for impulse in [magnitude, -magnitude] {
-                    let trial = PushTrial {
-                        speed,
-                        fraction,
-                        impulse,
-                        placement: plan.placement,
-                    };
-                    trials.push((k, trial));
-                }
-            }
+            let row = push_row(speed, magnitude, &plan.fractions, plan.placement);
+            trials.extend(row.map(|t| (k, t)));
         }
     }
     // Step trials.

@@ -18,7 +18,7 @@
 use slipwalk::Config;
 use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::fall_cause::{FallsPlan, Runs, run_falls};
-use slipwalk_sim::margins::{self, PushOutcome, PushTrial};
+use slipwalk_sim::margins::{self, MarginPlan, PushOutcome, PushTrial};
 use slipwalk_sim::scene;
 use slipwalk_sim::walk::{self, WalkOptions, WalkRun};
 
@@ -120,20 +120,11 @@ fn assert_pushes(
     }
 }
 
-/// The 6 cases of `margins`' push table row: ±`magnitude` N·s at 0.1, 0.4 and 0.7 of the stance.
-fn push_cases(
-    speed: f64,
-    magnitude: f64,
-    placement: PlacementVelocity,
-) -> impl Iterator<Item = PushTrial> {
-    [0.1, 0.4, 0.7].into_iter().flat_map(move |fraction| {
-        [magnitude, -magnitude].map(|impulse| PushTrial {
-            speed,
-            fraction,
-            impulse,
-            placement,
-        })
-    })
+/// The 6 cases of a row of `margins`' default push table: ±`magnitude` N·s at 0.1, 0.4 and
+/// 0.7 of the stance.
+fn push_cases(speed: f64, magnitude: f64, placement: PlacementVelocity) -> Vec<PushTrial> {
+    let fractions = MarginPlan::default().fractions;
+    margins::push_row(speed, magnitude, &fractions, placement).collect()
 }
 
 /// The recovery steps' floor (README "Margins"): no fall of the 12 ±2 N·s cases with the
