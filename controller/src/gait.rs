@@ -32,8 +32,9 @@
 //!   [`RecoveryParams::speed_error`] off the desired one (a push) lands within the leg's
 //!   reach of where the hip will be at the landing time, the CoM reference coming down as far
 //!   as that foothold needs after [`RecoveryParams::lowering_delay`]; the landing comes sooner
-//!   when the hip would otherwise leave the stance leg's reach first, and its ticks do not
-//!   add to Eq. 5's position integral ([`crate::recovery_step`]).
+//!   when the hip would otherwise leave the stance leg's reach first, its ticks do not add
+//!   to Eq. 5's position integral, and if it runs late its foot goes down no farther behind
+//!   the hip than the leg reaches ([`crate::recovery_step`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
@@ -645,14 +646,20 @@ impl Gait {
         // leg lengthens toward l_slack and its vertical force fades, which would unload the
         // stance foot. From the landing time on, the CoM instead comes down behind the swing
         // foot (at the late CoM speed), so the stance leg stays loaded and the swing leg can
-        // reach the lower ground; the swing foot goes straight down where its target stood.
+        // reach the lower ground; the swing foot goes straight down where its target stood,
+        // a recovery step's no farther behind the hip than the leg reaches.
         if late {
             let (t0, height) = *step.late_height.get_or_insert((s.time, com.position.y));
             let speed = self.params.late_com_speed;
             com.position.y = height - speed * (s.time - t0);
             com.velocity.y = -speed;
             com.acceleration.y = 0.0;
-            landing = (*step.landing_x.get_or_insert(landing.0), 0.0);
+            let target = if step.recovering {
+                landing.0.max(terms.hip.x - leg.max_offset())
+            } else {
+                landing.0
+            };
+            landing = (*step.landing_x.get_or_insert(target), 0.0);
         }
         let w = step.swing.at(s.time, landing.0, landing.1);
         WbcCommand {
@@ -870,6 +877,34 @@ mod tests {
         let flagged = flagged.unwrap();
         assert!((flagged - before - 0.002 * 1.2).abs() < 1e-12, "{flagged}");
         assert_eq!(pushed.position_error, flagged);
+    }
+
+    #[test]
+    fn a_late_recovery_foot_goes_down_no_farther_behind_the_hip_than_the_leg_reaches() {
+        let (g, start) = first_step();
+        let reach = Reach::new(&GaitParams::default().recovery, g.leg_length).max_offset();
+        // ±3 m/s: Eq. 5's foothold lies far beyond the reach on either side of the hip.
+        for vx in [-3.0, 3.0] {
+            let mut g = g.clone();
+            let state = moving(0.0, vx);
+            let mut k = 1;
+            while !g.late() {
+                g.update(start + 0.002 * f64::from(k), [true, false], &state);
+                k += 1;
+            }
+            let step = g.step.unwrap();
+            assert!(step.recovering);
+            let x = step.landing_x.unwrap();
+            let hip = state.hip.x;
+            if vx < 0.0 {
+                assert!(
+                    (x - (hip - reach)).abs() < 1e-12,
+                    "{x} for the hip at {hip}"
+                );
+            } else {
+                assert!(x > hip + reach, "{x} for the hip at {hip}");
+            }
+        }
     }
 
     #[test]

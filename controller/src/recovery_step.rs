@@ -10,7 +10,7 @@
 //! the CoM reference down as far as the chosen foothold needs (rate-limited), so the foot
 //! reaches the ground on time.
 //!
-//! Two more rules keep such a step within the stance leg's means:
+//! Three more rules keep such a step within the stance leg's means:
 //! - **Timing** ([`RecoveryParams::landing_time`]): the swing lands
 //!   [`RecoveryParams::landing_margin`] before the hip, at its present speed, passes the
 //!   stance foot's reach. A pushed CoM crosses the stance foot at up to 1.7 m/s, and a swing
@@ -19,6 +19,15 @@
 //!   that long after the touchdown. Lowering at once asks the whole-body controller for §4.1's
 //!   −8 m/s² limit of CoM acceleration, which leaves 9 N on the new stance foot: the old one,
 //!   still under load, never lifts off, or the torso pitches over.
+//! - **Late** (the landing time passes without contact): the step goes on as a late touchdown
+//!   (`crate::gait`: the foot straight down where Eq. 5's target stands then, the CoM
+//!   coming down), but that target stays within the leg's reach behind the hip. The landing,
+//!   moved earlier by the timing rule, can come while the swing foot is still 6 cm above the
+//!   floor; after a backward push Eq. 5's target then lay 18 cm behind the last reachable one,
+//!   the foot was dragged back without touching and the robot fell. Ahead of the hip the
+//!   target is left as it is: clamping it there too made 11 of the 12 ±5 N·s cases of
+//!   `margins` fall (against 5). Over 192 pushes (±3…±5 N·s at 16 phases, 0.1 and 0.3 m/s)
+//!   the rule halves the falls: 57 → 33, with the predicted placement 20 → 10.
 //!
 //! A recovery step also leaves Eq. 5's position integral `∫V_x dt − ∫V_x^d dt` as it was: the
 //! walk re-anchors its schedule where the push has put it. With the push's displacement
