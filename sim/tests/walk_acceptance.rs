@@ -127,15 +127,16 @@ fn push_cases(speed: f64, magnitude: f64, placement: PlacementVelocity) -> Vec<P
     margins::push_row(speed, magnitude, &fractions, placement).collect()
 }
 
-/// The recovery steps' floor (README "Margins"): no fall of the 12 ±2 N·s cases with the
-/// default placement (±3 N·s: 1 falls) nor of the 12 ±4 N·s ones with the predicted placement
-/// (±5 N·s: 4 fall, 2 before the recovery step's position-integral rule; before its timing
-/// and lowering delay, 3 of the ±4 N·s fell).
+/// The recovery steps' floor (README "Margins"): no fall of the 12 ±3 N·s cases with the
+/// default placement (±4 N·s: 1 falls; ±3 N·s: 1 fell before a late recovery step's foot kept
+/// within the leg's reach behind the hip) nor of the 12 ±4 N·s ones with the predicted
+/// placement (±5 N·s: 4 fall; before the recovery step's timing and lowering delay, 3 of the
+/// ±4 N·s fell).
 #[test]
 fn recovery_steps_keep_pushed_robots_standing() {
     let standing = |o: &PushOutcome| !o.fell;
     for speed in [0.1, 0.3] {
-        assert_pushes(speed, 2.0, PlacementVelocity::Measured, standing);
+        assert_pushes(speed, 3.0, PlacementVelocity::Measured, standing);
         assert_pushes(speed, 4.0, PlacementVelocity::Predicted, standing);
     }
 }
