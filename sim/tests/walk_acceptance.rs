@@ -92,8 +92,8 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 5 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 7 that walk leave \
-            touchdown speed errors of 0.17-0.30 m/s from the 3rd touchdown on, and even ±1 N·s \
+#[ignore = "measured: 6 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 6 that walk leave \
+            touchdown speed errors of 0.20-1.18 m/s from the 3rd touchdown on, and even ±1 N·s \
             0.09-0.26 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
