@@ -625,10 +625,10 @@ impl Gait {
         // A recovery step ([`crate::recovery_step`]): a foothold within the reach of the hip
         // where it will be at the landing time, the CoM reference lowered as far as it needs
         // once the old stance foot has had time to lift off.
+        let reach = leg.max_offset();
         let mut lowering = 0.0;
         if step.recovering && !late {
             let hip = terms.hip.x + v.x * time_to_landing;
-            let reach = leg.max_offset();
             landing.0 = landing.0.max(hip - reach).min(hip + reach);
             if s.time >= recovery.lowering_delay {
                 let hip_above_com = terms.hip.y - terms.com.position.y;
@@ -655,7 +655,7 @@ impl Gait {
             com.velocity.y = -speed;
             com.acceleration.y = 0.0;
             let target = if step.recovering {
-                landing.0.max(terms.hip.x - leg.max_offset())
+                landing.0.max(terms.hip.x - reach)
             } else {
                 landing.0
             };

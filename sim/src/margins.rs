@@ -231,8 +231,6 @@ fn cell(passed: bool) -> String {
     (if passed { "pass" } else { "fall" }).into()
 }
 
-/// Runs `plan` (scenes written to `dir`) and returns the report as Markdown; `progress(done,
-/// total)` after each run.
 /// The trials of one row of the push table: ±`magnitude` N·s at each of `fractions` of the
 /// stance, in the table's column order.
 pub fn push_row(
@@ -251,6 +249,8 @@ pub fn push_row(
     })
 }
 
+/// Runs `plan` (scenes written to `dir`) and returns the report as Markdown; `progress(done,
+/// total)` after each run.
 pub fn run_margins(
     plan: &MarginPlan,
     dir: &Path,
