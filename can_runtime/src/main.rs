@@ -35,7 +35,7 @@ enum Command {
         #[arg(long)]
         csv: Option<PathBuf>,
         /// Seconds to run (default: until SIGINT).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// SCHED_FIFO priority.
         #[arg(long, default_value_t = 80)]
@@ -92,6 +92,9 @@ fn run(cli: Cli) -> Result<(), String> {
             duration,
             priority,
         } => {
+            if let Some(d) = duration.filter(|d| !(*d > 0.0 && d.is_finite())) {
+                return Err(format!("--duration must be > 0, got {d}"));
+            }
             let config = RobotConfig::load(&config).map_err(|e| e.to_string())?;
             let controller =
                 slipwalk::Controller::new(config.controller().map_err(|e| e.to_string())?)

@@ -55,10 +55,10 @@ enum Command {
         #[arg(long)]
         robot: Option<Robot>,
         /// Desired walking speed (m/s).
-        #[arg(long, default_value_t = 0.3)]
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
         speed: f64,
         /// Simulated time (s).
-        #[arg(long, default_value_t = 20.0)]
+        #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
         duration: f64,
         /// A horizontal push on the torso: start time (s), impulse (N·s, sign = direction,
         /// + forward) and duration (s, default 0.1). Repeatable.
@@ -71,7 +71,12 @@ enum Command {
         noise: Option<u64>,
         /// Factor on every σ of --noise (in process only): 0.01 perturbs the run without
         /// being noise to speak of.
-        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        #[arg(
+            long,
+            default_value_t = 1.0,
+            value_name = "K",
+            allow_negative_numbers = true
+        )]
         noise_scale: f64,
         /// Start the robot this far (m) along x from the scene's walk_start pose, the terrain
         /// where it is (as `falls --shifts`).
@@ -124,13 +129,18 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         first: u64,
         /// Desired walking speed (m/s).
-        #[arg(long, default_value_t = 0.3)]
+        #[arg(long, default_value_t = 0.3, allow_negative_numbers = true)]
         speed: f64,
         /// Simulated time per run (s).
-        #[arg(long, default_value_t = 20.0)]
+        #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
         duration: f64,
         /// Factor on every σ of the noise (the table of `walk --noise`).
-        #[arg(long, default_value_t = 1.0, value_name = "K")]
+        #[arg(
+            long,
+            default_value_t = 1.0,
+            value_name = "K",
+            allow_negative_numbers = true
+        )]
         noise_scale: f64,
         /// Instead of noise seeds: N runs with exact sensors, the robot's start shifted along
         /// x by 0, STEP, …, (N − 1)·STEP (`--shift-step`).
@@ -347,9 +357,10 @@ fn falls(
     };
     let report = fall_cause::run_falls(&plan, |done, total| {
         eprint!("\rslipwalk falls: {done}/{total} runs");
-    })
-    .map_err(|e| e.to_string())?;
+    });
+    // Ends the progress line, also before an error.
     eprintln!();
+    let report = report.map_err(|e| e.to_string())?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let text = report.markdown();
     write(&out.join("falls.md"), &text)?;

@@ -374,6 +374,35 @@ fn noise_scale_and_placement_are_checked() {
     );
 }
 
+/// A negative number on the command line reaches the range checks instead of reading as an
+/// unknown option.
+#[test]
+fn negative_options_reach_the_range_checks() {
+    for (args, expected) in [
+        (
+            &["walk", "--scene", "flat", "--inprocess", "--speed", "-1"][..],
+            "must be in [0, 2] m/s, got -1",
+        ),
+        (
+            &["walk", "--scene", "flat", "--inprocess", "--duration", "-1"],
+            "--duration must be > 0",
+        ),
+        (
+            &["falls", "--seeds", "1", "--noise-scale", "-1"],
+            "--noise-scale must be finite and >= 0",
+        ),
+    ] {
+        let output = std::process::Command::new(env!("CARGO_BIN_EXE_slipwalk"))
+            .args(args)
+            .args(["--out", temp_dir("negative").to_str().unwrap()])
+            .output()
+            .expect("run slipwalk");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(!output.status.success(), "{args:?} succeeded");
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    }
+}
+
 #[test]
 fn bad_scenes_are_errors() {
     let fast = temp_scene(
