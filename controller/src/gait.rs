@@ -35,11 +35,16 @@
 //!   when the hip would otherwise leave the stance leg's reach first, its ticks do not add
 //!   to Eq. 5's position integral, and if it runs late its foot goes down no farther behind
 //!   the hip than the leg reaches ([`crate::recovery_step`]).
+//! - **Push episode** (measured placement): from the tick a recovery step's speed error passes
+//!   [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
+//!   after it, Eq. 5 uses the episode's gains and the swing foot a stiffer PD
+//!   ([`crate::push_episode`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
 use crate::model::{Foot, ModelTerms};
 use crate::params::{FootPlacementGains, SlipParams};
 use crate::placement_velocity::PlacementVelocity;
+use crate::push_episode::PushEpisodeParams;
 use crate::recovery_step::{Reach, RecoveryParams};
 use crate::slip::foot_placement::FootPlacement;
 use crate::slip::return_map;
@@ -117,6 +122,8 @@ pub struct GaitParams {
     pub predicted_placement_gains: FootPlacementGains,
     /// Recovery steps after a push.
     pub recovery: RecoveryParams,
+    /// The steps after a hard push, with the measured placement ([`crate::push_episode`]).
+    pub push_episode: PushEpisodeParams,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -150,6 +157,7 @@ impl Default for GaitParams {
                 k_i: 0.04,
             },
             recovery: RecoveryParams::default(),
+            push_episode: PushEpisodeParams::default(),
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -215,7 +223,9 @@ impl GaitParams {
         if self.contact_debounce == 0 {
             return Err("contact_debounce must be at least 1 tick".into());
         }
-        Ok(())
+        self.push_episode
+            .validate()
+            .map_err(|e| format!("push_episode: {e}"))
     }
 
     /// The slopes the friction cones keep to at `time` s after the touchdown: the estimates,
@@ -272,6 +282,10 @@ struct Step {
     recovering: bool,
     /// How far a recovery step has brought the CoM reference down, m.
     lowering: f64,
+    /// The step's speed error passed the push episode's threshold: the episode starts here.
+    pushed: bool,
+    /// The step is one of a push episode's ([`crate::push_episode`]).
+    episode: bool,
     /// Ground slopes under the stance foot estimated from the last footholds, rad.
     slopes: [f64; 2],
 }
@@ -294,6 +308,8 @@ pub struct Gait {
     u: SpringParams,
     /// The commanded speed of the next touchdown, ramped toward `speed`, m/s.
     commanded: f64,
+    /// Steps of a push episode still to come, this one's included once it has begun.
+    episode_left: u32,
     /// Eq. 5's ∫V_x dt − ∫V_x^d dt since the walk started.
     position_error: f64,
     /// The last predicted step duration, s (the swing's landing time when Eq. 7 fails).
@@ -321,6 +337,7 @@ impl Gait {
             steps: 0,
             u: slip.initial_u,
             commanded: params.launch_speed.min(speed),
+            episode_left: 0,
             position_error: 0.0,
             duration: 0.8 * slip.t_swing,
             touchdown: None,
@@ -467,6 +484,13 @@ impl Gait {
     /// A touchdown on `stance` (or the end of the start-up push): measures `X^n`, runs Eq. 7
     /// and starts the step's reference.
     fn begin_step(&mut self, stance: Foot, terms: &ModelTerms) {
+        let pushed = self.step.as_ref().is_some_and(|s| s.pushed);
+        self.episode_left = if pushed {
+            self.params.push_episode.steps
+        } else {
+            self.episode_left.saturating_sub(1)
+        };
+        let episode = self.episodes() && self.episode_left > 0;
         let foot = terms.foot(stance).position;
         let old = terms.foot(stance.other()).position;
         let com = terms.com.position;
@@ -514,6 +538,7 @@ impl Gait {
         };
         let law = FootPlacement {
             gains: match self.params.placement_velocity {
+                _ if episode => self.params.push_episode.gains,
                 PlacementVelocity::Measured => self.slip.foot,
                 PlacementVelocity::Predicted => self.params.predicted_placement_gains,
             },
@@ -541,8 +566,16 @@ impl Gait {
             contact_ticks: 0,
             recovering: false,
             lowering: 0.0,
+            pushed: false,
+            episode,
             slopes: self.slopes(foot, old),
         });
+    }
+
+    /// Whether push episodes apply: with the measured placement (the predicted one has its own
+    /// gains and a stiffer swing foot throughout).
+    fn episodes(&self) -> bool {
+        self.params.placement_velocity == PlacementVelocity::Measured
     }
 
     /// The ground slope under a step from `old` to `foot` (world positions), clamped to
@@ -590,6 +623,7 @@ impl Gait {
 
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
+        let episodes = self.episodes();
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
         let mut com = PointReference {
@@ -602,7 +636,13 @@ impl Gait {
         let v = terms.com.velocity;
         let recovery = &self.params.recovery;
         let leg = Reach::new(recovery, self.leg_length);
-        step.recovering |= (v.x - step.law.desired_vx).abs() > recovery.speed_error;
+        let speed_error = (v.x - step.law.desired_vx).abs();
+        step.recovering |= speed_error > recovery.speed_error;
+        let episode = &self.params.push_episode;
+        if episodes && step.recovering && !step.pushed && speed_error > episode.speed_error {
+            step.pushed = true;
+            step.law.gains = episode.gains;
+        }
         // A recovery step lands before the hip leaves the stance leg's reach
         // ([`RecoveryParams::landing_time`]); its landing only ever moves earlier.
         if step.recovering && s.time < step.swing.duration() {
@@ -661,7 +701,11 @@ impl Gait {
             };
             landing = (*step.landing_x.get_or_insert(target), 0.0);
         }
-        let w = step.swing.at(s.time, landing.0, landing.1);
+        let mut w = step.swing.at(s.time, landing.0, landing.1);
+        if step.pushed || step.episode {
+            let foot = terms.foot(step.stance.other());
+            w = episode.stiffen(w, foot.position, foot.velocity);
+        }
         WbcCommand {
             stance: stance_mask(step.stance),
             com,
@@ -877,6 +921,45 @@ mod tests {
         let flagged = flagged.unwrap();
         assert!((flagged - before - 0.002 * 1.2).abs() < 1e-12, "{flagged}");
         assert_eq!(pushed.position_error, flagged);
+    }
+
+    #[test]
+    fn a_hard_push_holds_the_episode_gains_for_its_steps() {
+        let (mut g, start) = first_step();
+        let episode = GaitParams::default().push_episode;
+        let step = g.step.as_mut().unwrap();
+        step.recovering = false;
+        let (walk_gains, desired) = (step.law.gains, step.law.desired_vx);
+        // A recovery step below the episode's speed error keeps the walk's gains.
+        let mut t = start + 0.002;
+        g.update(t, [true, false], &moving(0.0, desired + 0.5));
+        let step = g.step.unwrap();
+        assert!(step.recovering && !step.pushed);
+        assert_eq!(step.law.gains, walk_gains);
+        t += 0.002;
+        g.update(t, [true, false], &moving(0.0, desired + 1.2));
+        let step = g.step.unwrap();
+        assert!(step.pushed && !step.episode);
+        assert_eq!(step.law.gains, episode.gains);
+        // The episode's steps (both switches closed: each swing ends once it may), then the
+        // walk's gains again.
+        let mut steps = Vec::new();
+        for _ in 0..episode.steps + 2 {
+            let n = g.steps();
+            for _ in 0..500 {
+                t += 0.002;
+                g.update(t, [true, true], &moving(0.0, desired));
+                if g.steps() > n {
+                    break;
+                }
+            }
+            assert_eq!(g.steps(), n + 1, "no touchdown by {t} s");
+            let step = g.step.unwrap();
+            steps.push((step.episode, step.law.gains == episode.gains));
+        }
+        let n = episode.steps as usize;
+        assert_eq!(steps[..n], vec![(true, true); n][..]);
+        assert_eq!(steps[n..], [(false, false); 2]);
     }
 
     #[test]

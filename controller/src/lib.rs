@@ -24,6 +24,7 @@ pub mod model;
 pub mod packed;
 pub mod params;
 pub mod placement_velocity;
+pub mod push_episode;
 pub mod recovery_step;
 pub mod slip;
 pub mod swing_foot;
