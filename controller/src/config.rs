@@ -155,6 +155,7 @@ impl Config {
         gait.predicted_placement_gains.k_p *= time;
         gait.push_episode.gains.k_v *= time;
         gait.push_episode.gains.k_p *= time;
+        gait.push_episode.speed_error *= time;
         Self {
             robot,
             slip,
@@ -276,9 +277,10 @@ mod tests {
         assert!((l.k_v / s.k_v - expected).abs() < 1e-12);
         assert!((l.k_p / s.k_p - expected).abs() < 1e-12);
         assert_eq!(l.k_i, s.k_i);
-        let (s, l) = (small.gait.push_episode.gains, large.gait.push_episode.gains);
-        assert!((l.k_v / s.k_v - expected).abs() < 1e-12);
-        assert!((l.k_p / s.k_p - expected).abs() < 1e-12);
+        let (s, l) = (small.gait.push_episode, large.gait.push_episode);
+        assert!((l.gains.k_v / s.gains.k_v - expected).abs() < 1e-12);
+        assert!((l.gains.k_p / s.gains.k_p - expected).abs() < 1e-12);
+        assert!((l.speed_error / s.speed_error - expected).abs() < 1e-12);
         let swing = small.gains.swing;
         assert_eq!(swing.kp, Config::paper().gains.swing.kp * 4.0);
         assert_eq!(swing.kd, Config::paper().gains.swing.kd * 2.0);

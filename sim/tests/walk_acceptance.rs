@@ -92,8 +92,8 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 6 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 6 that walk leave \
-            touchdown speed errors of 0.20-1.18 m/s from the 3rd touchdown on, and even ±1 N·s \
+#[ignore = "measured: 4 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 8 that walk leave \
+            touchdown speed errors of 0.09-1.03 m/s from the 3rd touchdown on, and even ±1 N·s \
             0.09-0.26 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
@@ -127,16 +127,16 @@ fn push_cases(speed: f64, magnitude: f64, placement: PlacementVelocity) -> Vec<P
     margins::push_row(speed, magnitude, &fractions, placement).collect()
 }
 
-/// The recovery steps' floor (README "Margins"): no fall of the 12 ±3 N·s cases with the
-/// default placement (±4 N·s: 1 falls; ±3 N·s: 1 fell before a late recovery step's foot kept
-/// within the leg's reach behind the hip) nor of the 12 ±4 N·s ones with the predicted
-/// placement (±5 N·s: 4 fall; before the recovery step's timing and lowering delay, 3 of the
-/// ±4 N·s fell).
+/// The recovery steps' floor (README "Margins"): no fall of the 12 ±4 N·s cases with either
+/// placement (±5 N·s: 4 fall with either). With the default placement ±4 N·s: 1 fell before the
+/// push episode, ±3 N·s: 1 before a late recovery step's foot kept within the leg's reach
+/// behind the hip; with the predicted one, 3 of the ±4 N·s before the recovery step's timing
+/// and lowering delay.
 #[test]
 fn recovery_steps_keep_pushed_robots_standing() {
     let standing = |o: &PushOutcome| !o.fell;
     for speed in [0.1, 0.3] {
-        assert_pushes(speed, 3.0, PlacementVelocity::Measured, standing);
+        assert_pushes(speed, 4.0, PlacementVelocity::Measured, standing);
         assert_pushes(speed, 4.0, PlacementVelocity::Predicted, standing);
     }
 }
