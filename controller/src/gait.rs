@@ -284,8 +284,6 @@ struct Step {
     lowering: f64,
     /// The step's speed error passed the push episode's threshold: the episode starts here.
     pushed: bool,
-    /// The step is one of a push episode's ([`crate::push_episode`]).
-    episode: bool,
     /// Ground slopes under the stance foot estimated from the last footholds, rad.
     slopes: [f64; 2],
 }
@@ -490,7 +488,7 @@ impl Gait {
         } else {
             self.episode_left.saturating_sub(1)
         };
-        let episode = self.episodes() && self.episode_left > 0;
+        let episode = self.in_episode();
         let foot = terms.foot(stance).position;
         let old = terms.foot(stance.other()).position;
         let com = terms.com.position;
@@ -567,7 +565,6 @@ impl Gait {
             recovering: false,
             lowering: 0.0,
             pushed: false,
-            episode,
             slopes: self.slopes(foot, old),
         });
     }
@@ -576,6 +573,11 @@ impl Gait {
     /// gains and a stiffer swing foot throughout).
     fn episodes(&self) -> bool {
         self.params.placement_velocity == PlacementVelocity::Measured
+    }
+
+    /// Whether the step in progress is one of a push episode's ([`crate::push_episode`]).
+    fn in_episode(&self) -> bool {
+        self.episodes() && self.episode_left > 0
     }
 
     /// The ground slope under a step from `old` to `foot` (world positions), clamped to
@@ -623,7 +625,7 @@ impl Gait {
 
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
-        let episodes = self.episodes();
+        let (episodes, in_episode) = (self.episodes(), self.in_episode());
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
         let mut com = PointReference {
@@ -702,7 +704,7 @@ impl Gait {
             landing = (*step.landing_x.get_or_insert(target), 0.0);
         }
         let mut w = step.swing.at(s.time, landing.0, landing.1);
-        if step.pushed || step.episode {
+        if step.pushed || in_episode {
             let foot = terms.foot(step.stance.other());
             w = episode.stiffen(w, foot.position, foot.velocity);
         }
@@ -939,7 +941,7 @@ mod tests {
         t += 0.002;
         g.update(t, [true, false], &moving(0.0, desired + 1.2));
         let step = g.step.unwrap();
-        assert!(step.pushed && !step.episode);
+        assert!(step.pushed && !g.in_episode());
         assert_eq!(step.law.gains, episode.gains);
         // The episode's steps (both switches closed: each swing ends once it may), then the
         // walk's gains again.
@@ -954,8 +956,8 @@ mod tests {
                 }
             }
             assert_eq!(g.steps(), n + 1, "no touchdown by {t} s");
-            let step = g.step.unwrap();
-            steps.push((step.episode, step.law.gains == episode.gains));
+            let gains = g.step.unwrap().law.gains;
+            steps.push((g.in_episode(), gains == episode.gains));
         }
         let n = episode.steps as usize;
         assert_eq!(steps[..n], vec![(true, true); n][..]);
