@@ -24,7 +24,7 @@
 //!   from the measured one and the desired height, warm-started from the last `u`; the line
 //!   through the old and the new foothold, and the parabola through the last three footholds
 //!   at the new one, give the two ground slopes whose friction cones the whole-body controller
-//!   keeps to (clamped to [`GaitParams::max_slope`]; a drop of more than
+//!   keeps to ([`crate::foothold_slopes`]; clamped to [`GaitParams::max_slope`]; a drop of more than
 //!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope); for the first
 //!   [`GaitParams::settle_time`] of a stance the cones are narrowed by
 //!   [`GaitParams::settle_margin`] on both sides.
@@ -41,6 +41,7 @@
 //!   ([`crate::push_episode`]).
 //! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
 
+use crate::foothold_slopes::FootholdSlopes;
 use crate::model::{Foot, ModelTerms};
 use crate::params::{FootPlacementGains, SlipParams};
 use crate::placement_velocity::PlacementVelocity;
@@ -313,8 +314,8 @@ pub struct Gait {
     /// The last predicted step duration, s (the swing's landing time when Eq. 7 fails).
     duration: f64,
     touchdown: Option<TouchdownReport>,
-    /// The stance foot before the last one (world), for the terrain's curvature.
-    older: Option<Vector2<f64>>,
+    /// The ground slopes the footholds show.
+    terrain: FootholdSlopes,
 }
 
 impl Gait {
@@ -339,7 +340,7 @@ impl Gait {
             position_error: 0.0,
             duration: 0.8 * slip.t_swing,
             touchdown: None,
-            older: None,
+            terrain: FootholdSlopes::new(params.max_slope, params.drop_for_max_slope),
         }
     }
 
@@ -565,7 +566,7 @@ impl Gait {
             recovering: false,
             lowering: 0.0,
             pushed: false,
-            slopes: self.slopes(foot, old),
+            slopes: self.terrain.step(foot, old),
         });
     }
 
@@ -578,49 +579,6 @@ impl Gait {
     /// Whether the step in progress is one of a push episode's ([`crate::push_episode`]).
     fn in_episode(&self) -> bool {
         self.episodes() && self.episode_left > 0
-    }
-
-    /// The ground slope under a step from `old` to `foot` (world positions), clamped to
-    /// [`GaitParams::max_slope`], and that maximum down-slope after a drop of more than
-    /// [`GaitParams::drop_for_max_slope`]: the terrain is unknown (§4.1), the footholds are
-    /// what the robot has felt of it. The slope is along +x whichever way the step went (a
-    /// step back onto lower ground rises ahead).
-    fn slope(&self, foot: Vector2<f64>, old: Vector2<f64>) -> f64 {
-        let max = self.params.max_slope;
-        let (dx, dy) = (foot.x - old.x, foot.y - old.y);
-        if dy < -self.params.drop_for_max_slope {
-            return -max * dx.signum();
-        }
-        (dy * dx.signum()).atan2(dx.abs()).clamp(-max, max)
-    }
-
-    /// The ground slopes under a step from `old` to `foot`: [`Gait::slope`], and the slope at
-    /// `foot` of the parabola through the stance foot before `old`, `old` and `foot` (clamped
-    /// alike), lowest first. On curved ground (the course's undulations rise and fall 24°
-    /// within 0.43 m, six steps) the line's slope lags the one under the new foot by half a
-    /// step; the friction cones keep to both. After a drop, without a third foothold, or
-    /// unless both steps went the same way by more than 1 cm in x, both are the line's (a
-    /// parabola through a step back amplifies the mm the foothold heights are off by). `old`
-    /// becomes the third foothold of the next step's estimate.
-    fn slopes(&mut self, foot: Vector2<f64>, old: Vector2<f64>) -> [f64; 2] {
-        let line = self.slope(foot, old);
-        // The two steps go the same way, each more than 1 cm.
-        let spaced = |p: &Vector2<f64>| {
-            let (behind, ahead) = (old.x - p.x, foot.x - old.x);
-            behind * ahead > 0.0 && behind.abs() > 0.01 && ahead.abs() > 0.01
-        };
-        let drop = foot.y - old.y < -self.params.drop_for_max_slope;
-        let Some(p) = self.older.replace(old).filter(|p| spaced(p) && !drop) else {
-            return [line; 2];
-        };
-        let ahead = (foot.y - old.y) / (foot.x - old.x);
-        let behind = (old.y - p.y) / (old.x - p.x);
-        let curvature = (ahead - behind) / (foot.x - p.x);
-        let max = self.params.max_slope;
-        let curved = (ahead + curvature * (foot.x - old.x))
-            .atan()
-            .clamp(-max, max);
-        [line.min(curved), line.max(curved)]
     }
 
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
@@ -1008,51 +966,6 @@ mod tests {
         }
         assert_eq!(g.phase(), Phase::Step(Foot::Right));
         assert!(g.phase_time() >= landing && g.phase_time() < landing + 0.002 + 1e-9);
-    }
-
-    #[test]
-    fn the_slope_is_the_foothold_line_clamped_to_max_slope() {
-        let g = gait(0.3);
-        let p = |x: f64, z: f64| Vector2::new(x, z);
-        assert_eq!(g.slope(p(0.1, 0.0), p(0.0, 0.0)), 0.0);
-        // Up a 4° ramp; a 5 cm stair over a 7 cm step (35°) reads as the 21° maximum.
-        let ramp = g.slope(p(0.1, 0.1 * 4f64.to_radians().tan()), p(0.0, 0.0));
-        assert!((ramp - 4f64.to_radians()).abs() < 1e-12);
-        assert_eq!(g.slope(p(0.07, 0.05), p(0.0, 0.0)), 21f64.to_radians());
-        // Down: 5 mm lower is its own slope, more than 1 cm lower the steepest.
-        let gentle = g.slope(p(0.1, -0.005), p(0.0, 0.0));
-        assert!((gentle + 0.05f64.atan()).abs() < 1e-12);
-        assert_eq!(g.slope(p(0.1, -0.011), p(0.0, 0.0)), -21f64.to_radians());
-        // A step back: 5 mm higher behind is ground falling ahead; a drop behind rises ahead.
-        let back = g.slope(p(-0.1, 0.005), p(0.0, 0.0));
-        assert!((back + 0.05f64.atan()).abs() < 1e-12, "{back}");
-        assert_eq!(g.slope(p(-0.1, -0.011), p(0.0, 0.0)), 21f64.to_radians());
-    }
-
-    #[test]
-    fn the_slopes_add_the_parabola_through_the_last_three_footholds() {
-        let mut g = gait(0.3);
-        // On z = x²/2 the slope at x is x.
-        let p = |x: f64| Vector2::new(x, 0.5 * x * x);
-        let first = g.slopes(p(0.07), p(0.0));
-        assert_eq!(first, [g.slope(p(0.07), p(0.0)); 2]);
-        // The line from 0.07 to 0.14 rises 0.105, the parabola at 0.14 rises 0.14.
-        let [low, high] = g.slopes(p(0.14), p(0.07));
-        assert!((low - 0.105f64.atan()).abs() < 1e-12, "{low}");
-        assert!((high - 0.14f64.atan()).abs() < 1e-12, "{high}");
-        // Over a crest the parabola falls faster than the line; lowest first.
-        let q = |x: f64| Vector2::new(x, -0.5 * x * x);
-        let mut down = gait(0.3);
-        down.slopes(q(0.07), q(0.0));
-        let [low, high] = down.slopes(q(0.14), q(0.07));
-        assert!((low + 0.14f64.atan()).abs() < 1e-12 && (high + 0.105f64.atan()).abs() < 1e-12);
-        // A step in place, a step back and a drop leave the line's.
-        assert_eq!(g.slopes(p(0.145), p(0.14)), [g.slope(p(0.145), p(0.14)); 2]);
-        g.slopes(p(0.2), p(0.145));
-        assert_eq!(g.slopes(p(0.1), p(0.2)), [g.slope(p(0.1), p(0.2)); 2]);
-        g.slopes(p(0.2), p(0.1));
-        let drop = Vector2::new(0.3, p(0.2).y - 0.02);
-        assert_eq!(g.slopes(drop, p(0.2)), [-21f64.to_radians(); 2]);
     }
 
     #[test]

@@ -10,13 +10,15 @@
 //! - [`wbc`]: the whole-body controller (§3.3–3.4, Table 1, Eqs. 13–16);
 //! - [`estimator`]: the floating-base state from IMU, encoders and contacts;
 //! - [`gait`]: the walking state machine (§2.2–2.4, §4.1), with [`swing_foot`]'s trajectory
-//!   and [`recovery_step`]'s reach after a push, Eq. 5 reading [`placement_velocity`];
+//!   and [`recovery_step`]'s reach after a push, Eq. 5 reading [`placement_velocity`], the
+//!   friction cones keeping to [`foothold_slopes`];
 //! - [`Controller`]: `Sensors` in, `Actuation` out, once per 2 ms tick; [`packed`]: an
 //!   `Actuation` as a flat array for hosts that pass numbers.
 
 pub mod config;
 pub mod controller;
 pub mod estimator;
+pub mod foothold_slopes;
 pub mod gait;
 pub mod hqp;
 pub mod io;
