@@ -260,7 +260,15 @@ impl RobotConfig {
         check(b.max_late_us > 0 && b.max_late_us < b.period_us, || {
             "bus.max_late_us must be in (0, period_us)".into()
         })?;
-        check(b.bitrate > 0, || "bus.bitrate must be > 0".into())?;
+        check((10_000..=1_000_000).contains(&b.bitrate), || {
+            format!(
+                "bus.bitrate {} must be a classic CAN bit rate, 10 000 to 1 000 000 bit/s",
+                b.bitrate
+            )
+        })?;
+        check(b.startup_timeout_ms > 0, || {
+            "bus.startup_timeout_ms must be > 0".into()
+        })?;
         check(b.sdo_timeout_ms > 0, || {
             "bus.sdo_timeout_ms must be > 0".into()
         })?;
@@ -320,6 +328,10 @@ impl RobotConfig {
         check(s.right.mask != 0 && s.left.mask != 0, || {
             "switches.*.mask must be non-zero".into()
         })?;
+        check(
+            s.right.byte != s.left.byte || s.right.mask & s.left.mask == 0,
+            || "switches.right and switches.left read the same bit".into(),
+        )?;
         let mut ids = vec![self.imu.id, s.id];
         for d in &self.drive {
             for base in [
@@ -345,7 +357,18 @@ impl RobotConfig {
                 format!("CAN id 0x{id:03X} is reserved (NMT/SYNC)")
             })?;
         }
-        self.controller()?;
+        self.controller()?
+            .validate()
+            .map_err(|e| ConfigError(e.to_string()))?;
+        let load = crate::bus_load::cycle_load(self).fraction;
+        check(load <= 1.0, || {
+            format!(
+                "the cyclic frames need {:.0} % of a {} µs cycle at {} bit/s: they do not fit",
+                100.0 * load,
+                b.period_us,
+                b.bitrate
+            )
+        })?;
         Ok(())
     }
 }
@@ -379,5 +402,27 @@ mod tests {
         );
         let e = RobotConfig::parse(&(example() + "\n[typo]\n")).unwrap_err();
         assert!(e.0.contains("typo"), "{e}");
+    }
+
+    #[test]
+    fn a_bus_the_cycle_does_not_fit_and_shared_switch_bits_are_refused() {
+        let c = RobotConfig::parse(&example()).unwrap();
+        let with = |f: &dyn Fn(&mut RobotConfig)| {
+            let mut c = c.clone();
+            f(&mut c);
+            c.validate().unwrap_err().0
+        };
+        assert!(with(&|c| c.bus.bitrate = 1).contains("classic CAN bit rate"));
+        // 125 kbit/s holds 250 bits in 2 ms, less than the cyclic frames need.
+        let e = with(&|c| c.bus.bitrate = 125_000);
+        assert!(e.contains("do not fit"), "{e}");
+        assert!(with(&|c| c.bus.startup_timeout_ms = 0).contains("startup_timeout_ms"));
+        let e = with(&|c| {
+            c.switches.left.byte = c.switches.right.byte;
+            c.switches.left.mask = c.switches.right.mask;
+        });
+        assert!(e.contains("same bit"), "{e}");
+        let e = with(&|c| c.controller.speed = 99.0);
+        assert!(e.contains("speed"), "{e}");
     }
 }

@@ -66,6 +66,12 @@ enum Command {
 
 static STOP: AtomicBool = AtomicBool::new(false);
 
+/// `jitter --period-us` range: 100 µs to 1 s.
+const MIN_PERIOD_US: u64 = 100;
+const MAX_PERIOD_US: u64 = 1_000_000;
+/// The bus load the PDO mapping should stay under (DESIGN.md).
+const BUS_BUDGET: f64 = 0.6;
+
 extern "C" fn on_sigint(_: libc::c_int) {
     STOP.store(true, Ordering::Relaxed);
 }
@@ -131,6 +137,14 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Replay { file, config } => {
             let config = RobotConfig::load(&config).map_err(|e| e.to_string())?;
             let r = replay::replay(&config, &file)?;
+            if r.cycles == 0 {
+                return Err(format!(
+                    "{}: no cycle to replay (none between two SYNCs holds all of this config's \
+                     drive, IMU and switch frames and enabled targets: is it a candump log of \
+                     this robot's bus?)",
+                    file.display()
+                ));
+            }
             println!(
                 "replayed {} cycles: {} differ, max |Δ| = {} ‰ of rated torque",
                 r.cycles, r.differing, r.max_permille_diff
@@ -142,6 +156,14 @@ fn run(cli: Cli) -> Result<(), String> {
             period_us,
             priority,
         } => {
+            if !(MIN_PERIOD_US..=MAX_PERIOD_US).contains(&period_us) {
+                return Err(format!(
+                    "--period-us must be in [{MIN_PERIOD_US}, {MAX_PERIOD_US}], got {period_us}"
+                ));
+            }
+            if cycles == 0 {
+                return Err("--cycles must be at least 1".into());
+            }
             let realtime = warn_realtime(priority);
             let h = timing::measure_jitter(&mut MonotonicClock, period_us * 1000, cycles);
             println!(
@@ -166,12 +188,22 @@ fn run(cli: Cli) -> Result<(), String> {
                 100.0 * l.fraction,
                 config.bus.bitrate
             );
+            if l.fraction > BUS_BUDGET {
+                eprintln!(
+                    "slipwalk-can: WARNING: above the {:.0} % budget (DESIGN.md): SDO traffic and \
+                     retransmissions may delay the cycle's frames",
+                    100.0 * BUS_BUDGET
+                );
+            }
             Ok(())
         }
     }
 }
 
 fn main() -> ExitCode {
+    // Die quietly on a closed pipe, as Unix tools do, instead of panicking in println!.
+    // SAFETY: resets one signal's disposition before any thread is started.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -68,6 +68,9 @@ fn check(
 }
 
 impl Config {
+    /// The highest desired speed a configuration takes, m/s.
+    pub const MAX_SPEED: f64 = 2.0;
+
     /// The paper's 4.87 kg robot walking at 0.3 m/s (§4.1).
     pub fn paper() -> Self {
         let robot = RobotParams::table2();
@@ -178,8 +181,14 @@ impl Config {
         let s = &self.slip;
         check(
             "speed",
-            self.speed.is_finite() && (0.0..=2.0).contains(&self.speed),
-            || format!("must be in [0, 2] m/s, got {}", self.speed),
+            self.speed.is_finite() && (0.0..=Self::MAX_SPEED).contains(&self.speed),
+            || {
+                format!(
+                    "must be in [0, {}] m/s, got {}",
+                    Self::MAX_SPEED,
+                    self.speed
+                )
+            },
         )?;
         check(
             "slip.com_height",

@@ -153,6 +153,12 @@ impl Controller {
                 let solved = self.wbc.solve(self.estimator.terms(), &cmd);
                 hqp_us = solve_start.elapsed().as_secs_f64() * 1e6;
                 match solved {
+                    // Inputs finite but far out of range can still overflow the model to
+                    // NaN: never send those torques.
+                    Ok(result) if !result.torque.iter().all(|t| t.is_finite()) => {
+                        out.torque = [0.0; 4];
+                        Status::Fault
+                    }
                     Ok(result) => {
                         for (t, r) in out.torque.iter_mut().zip(result.torque) {
                             *t = r.clamp(-limit, limit) * scale;
@@ -235,6 +241,44 @@ mod tests {
         assert_eq!(c.config().speed, 0.3);
         c.set_speed(0.1).unwrap();
         assert_eq!(c.config().speed, 0.1);
+    }
+
+    #[test]
+    fn absurd_finite_inputs_fault_with_finite_torques_and_no_panic() {
+        // Standing (models/biped.xml's pose), 0.6 s in: the start-up push has begun.
+        let standing = || {
+            let mut c = Controller::new(Config::paper()).unwrap();
+            let mut s = Sensors {
+                joint_pos: [-0.5, 0.76, -0.25, 0.76],
+                imu_pitch: 0.01,
+                imu_accel: [0.0, 9.81],
+                contact: [true, true],
+                ..Sensors::default()
+            };
+            for k in 0..300 {
+                s.time = 0.002 * f64::from(k);
+                c.step(&s);
+            }
+            (c, s)
+        };
+        // An angle of 1e308 panicked in the gait (the handover's SLIP reference failed and left
+        // no step); a rate of 1e154 overflowed the dynamics to NaN torques.
+        for (joint, angle, rate) in [(0, 1e308, 0.0), (1, 1e308, 0.0), (0, 0.0, 1e154)] {
+            let (mut c, mut s) = standing();
+            s.joint_pos[joint] += angle;
+            s.joint_vel[joint] = rate;
+            let mut faulted = false;
+            for k in 0..20 {
+                s.time += 0.002;
+                let out = c.step(&s);
+                assert!(
+                    out.torque.iter().all(|t| t.is_finite()),
+                    "tick {k}: {out:?}"
+                );
+                faulted |= out.status == Status::Fault;
+            }
+            assert!(faulted, "joint {joint}: angle {angle}, rate {rate}");
+        }
     }
 
     #[test]

@@ -443,8 +443,9 @@ impl Gait {
                 let behind = terms.foot(Foot::Right).position.x - terms.com.position.x;
                 let handover = self.params.launch_handover * self.slip.foot.k_v;
                 if behind <= handover * terms.com.velocity.x {
-                    self.begin_step(Foot::Right, terms);
-                    return Some(self.step_command(terms));
+                    return self
+                        .begin_step(Foot::Right, terms)
+                        .then(|| self.step_command(terms));
                 }
                 let v = Vector2::new(self.launch_velocity, 0.0);
                 Some(double_support(self.hold, v, Vector2::new(accel, 0.0)))
@@ -459,7 +460,9 @@ impl Gait {
                 };
                 let ready = step.sample.time >= self.params.min_swing_fraction * self.slip.t_swing;
                 if ready && step.contact_ticks >= self.params.contact_debounce {
-                    self.begin_step(swing, terms);
+                    if !self.begin_step(swing, terms) {
+                        return None;
+                    }
                 } else {
                     // A push is not a lag behind the schedule: a recovery step leaves Eq. 5's
                     // position integral as it was (see `crate::recovery_step`).
@@ -481,8 +484,9 @@ impl Gait {
     }
 
     /// A touchdown on `stance` (or the end of the start-up push): measures `X^n`, runs Eq. 7
-    /// and starts the step's reference.
-    fn begin_step(&mut self, stance: Foot, terms: &ModelTerms) {
+    /// and starts the step's reference. False, and a fault, when the state admits no SLIP
+    /// reference.
+    fn begin_step(&mut self, stance: Foot, terms: &ModelTerms) -> bool {
         let pushed = self.step.as_ref().is_some_and(|s| s.pushed);
         self.episode_left = if pushed {
             self.params.push_episode.steps
@@ -533,7 +537,7 @@ impl Gait {
         });
         let Ok(reference) = ComReference::new(&self.slip, &x, &context, &self.u, &desired) else {
             self.phase = Phase::Fault;
-            return;
+            return false;
         };
         let law = FootPlacement {
             gains: match self.params.placement_velocity {
@@ -568,6 +572,7 @@ impl Gait {
             pushed: false,
             slopes: self.terrain.step(foot, old),
         });
+        true
     }
 
     /// Whether push episodes apply: with the measured placement (the predicted one has its own

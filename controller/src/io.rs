@@ -42,6 +42,20 @@ pub fn pitch_from_quat(q: [f64; 4]) -> f64 {
     (2.0 * (x * z + w * y)).atan2(1.0 - 2.0 * (x * x + y * y))
 }
 
+/// The controller's period, s (paper §1: 500 Hz over CANopen).
+pub const CONTROL_PERIOD: f64 = 0.002;
+
+/// The physics steps of `timestep` s in one [`CONTROL_PERIOD`], if a whole number of them fills
+/// it (to 1 ns): a host steps the controller every that many.
+pub fn steps_per_period(timestep: f64) -> Option<usize> {
+    let n = (CONTROL_PERIOD / timestep).round();
+    (timestep.is_finite()
+        && timestep > 0.0
+        && n >= 1.0
+        && (n * timestep - CONTROL_PERIOD).abs() <= 1e-9)
+        .then_some(n as usize)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -51,6 +65,16 @@ mod tests {
         for angle in [-2.5_f64, -0.7, 0.0, 0.3, 1.2, 3.0] {
             let q = [(angle / 2.0).cos(), 0.0, (angle / 2.0).sin(), 0.0];
             assert!((pitch_from_quat(q) - angle).abs() < 1e-12, "{angle}");
+        }
+    }
+
+    #[test]
+    fn timesteps_that_divide_the_period_give_their_step_count() {
+        assert_eq!(steps_per_period(0.002), Some(1));
+        assert_eq!(steps_per_period(0.0005), Some(4));
+        assert_eq!(steps_per_period(0.002 / 3.0), Some(3));
+        for bad in [0.0007, 0.0003, 0.00125, 0.003, 0.004, 0.0, -0.001, f64::NAN] {
+            assert_eq!(steps_per_period(bad), None, "{bad}");
         }
     }
 }

@@ -24,9 +24,19 @@ use crate::state_machine::State;
 use crate::variables::{Inputs, Kind, Outputs, Parameters, SPEED, Slot, VARIABLES, Variable};
 
 /// The controller period (paper §1) and DefaultExperiment stepSize.
-pub const CONTROL_PERIOD: f64 = 0.002;
+pub use slipwalk::io::CONTROL_PERIOD;
 /// A communication point may differ from the slave's time by this much (s).
 const TIME_TOLERANCE: f64 = 1e-9;
+
+/// Makes room for `ticks` more entries of the input log, or says why there is none.
+fn reserve_log(log: &mut Vec<Sensors>, ticks: usize) -> Result<(), FmuError> {
+    log.try_reserve(ticks).map_err(|e| {
+        FmuError::Experiment(format!(
+            "no memory for the input log of {ticks} more ticks ({} bytes each): {e}",
+            std::mem::size_of::<Sensors>()
+        ))
+    })
+}
 
 /// Why a call failed; its `Display` is the logged message.
 #[derive(Debug, Clone, PartialEq)]
@@ -241,20 +251,21 @@ impl Slave {
     /// The controller is built here from the parameters; on an invalid value the slave stays
     /// in initialization mode so the master can correct it.
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmuError> {
-        let r = &mut self.record;
+        let r = &self.record;
         let controller =
             Controller::new(r.parameters.apply(Config::paper())).map_err(FmuError::Config)?;
+        // A run of known length does not allocate while it steps.
+        let ticks = r.stop_time.map_or(0, |stop| {
+            (((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize + 1).min(1 << 24)
+        });
+        self.log.clear();
+        reserve_log(&mut self.log, ticks)?;
         self.controller = Some(controller);
+        let r = &mut self.record;
         r.initialized = true;
         r.time = r.start_time;
         r.ticks = 0;
-        self.log.clear();
         self.tuned.clear();
-        // A run of known length does not allocate while it steps.
-        if let Some(stop) = r.stop_time {
-            let ticks = ((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize + 1;
-            self.log.reserve(ticks.min(1 << 24));
-        }
         r.state = State::StepComplete;
         Ok(())
     }
@@ -391,6 +402,10 @@ impl Slave {
             return Err(FmuError::StepSize(h));
         }
         let end = t + h;
+        // Room for the step's ticks (none needed after a reservation at initialization): a
+        // step too long for memory is an error, not an abort of the master.
+        let ticks = ((end - TIME_TOLERANCE - self.next_tick_time()) / CONTROL_PERIOD).ceil();
+        reserve_log(&mut self.log, ticks.max(0.0) as usize)?;
         while self.next_tick_time() < end - TIME_TOLERANCE {
             self.tick();
         }
@@ -568,6 +583,13 @@ mod tests {
             );
         }
         assert!(s.log.is_empty() && s.record.ticks == 0);
+        // A step whose input log no memory holds (5·10¹⁴ ticks) is an error, not an abort;
+        // the instance goes on from where it was.
+        let e = s.do_step(0.0, 1e12).unwrap_err().to_string();
+        assert!(e.contains("no memory for the input log"), "{e}");
+        assert!(s.log.is_empty() && s.record.ticks == 0);
+        s.do_step(0.0, 0.002).unwrap();
+        assert_eq!(s.record.ticks, 1);
     }
 
     #[test]

@@ -15,8 +15,8 @@ use crate::binding::Binding;
 use crate::measurement::CONTACT_THRESHOLD_WEIGHTS;
 use crate::sensor_noise::{NoiseSigmas, SensorNoise};
 
-/// The controller period (s), paper §1.
-pub const CONTROL_PERIOD: f64 = 0.002;
+/// The controller period (paper §1).
+pub use slipwalk::io::CONTROL_PERIOD;
 
 /// An instance's state (lives in `d->plugin_data[instance]`). `Clone` copies all of it —
 /// the controller's estimator, gait and QP state, the schedule, the held torque and the noise
@@ -66,7 +66,10 @@ impl Instance {
         &self.last
     }
 
-    /// After the sensors: step the controller if a control period has begun.
+    /// After the sensors: step the controller if a control period has begun. A clock moved
+    /// back before the last tick (`mj_setState`, a hand-made episode reset) resets the
+    /// controller first, as `mj_resetData` does, and returns the last tick's time: its state
+    /// is from a future the data no longer has, and holding its torque froze the robot.
     ///
     /// # Safety
     /// `m`, `d` are the model and data this instance was made for.
@@ -74,10 +77,16 @@ impl Instance {
         &mut self,
         m: &mujoco_rs::mujoco_c::mjModel,
         d: &mujoco_rs::mujoco_c::mjData,
-    ) {
+    ) -> Option<f64> {
+        let half_step = 0.5 * m.opt.timestep;
+        let last_tick = self.next_tick - CONTROL_PERIOD;
+        let rewound = (d.time + half_step < last_tick).then_some(last_tick);
+        if rewound.is_some() {
+            self.reset();
+        }
         // SAFETY: per the contract.
-        if unsafe { self.binding.disabled(m) } || d.time + 0.5 * m.opt.timestep < self.next_tick {
-            return;
+        if unsafe { self.binding.disabled(m) } || d.time + half_step < self.next_tick {
+            return rewound;
         }
         // SAFETY: per the contract.
         let mut reading = unsafe { self.binding.read(d) };
@@ -86,6 +95,7 @@ impl Instance {
         }
         self.last = self.controller.step(&reading.sensors(self.threshold));
         self.next_tick = d.time + CONTROL_PERIOD;
+        rewound
     }
 
     /// In `mj_fwdActuation`: write the held torques (zero while disabled).

@@ -98,6 +98,15 @@ fn config_value(m: *const mjModel, instance: c_int, key: &str) -> String {
 unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, ConfigValueError> {
     let config = WalkerConfig::parse(|key| config_value(m, instance, key))?;
     // SAFETY: per the contract.
+    let timestep = unsafe { (*m).opt.timestep };
+    if slipwalk::io::steps_per_period(timestep).is_none() {
+        return Err(ConfigValueError {
+            key: "timestep",
+            value: timestep.to_string(),
+            reason: "the model's <option timestep> must divide the 2 ms control period".into(),
+        });
+    }
+    // SAFETY: per the contract.
     let binding = unsafe { Binding::new(&*m, instance, &config.names)? };
     let controller_config = config.controller_config(binding.mass)?;
     let controller = Controller::new(controller_config).map_err(|e| ConfigValueError {
@@ -209,7 +218,14 @@ unsafe extern "C" fn compute(
                 return;
             };
             if capability == mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int {
-                i.sense(&*m, &*d);
+                if let Some(from) = i.sense(&*m, &*d) {
+                    warn(&format!(
+                        "slipwalk.walker: the time went back from {from} s to {} s: the \
+                         controller starts over (mj_setState does not restore it, mj_copyData \
+                         does)",
+                        (*d).time
+                    ));
+                }
                 let adr = *(*m).plugin_stateadr.add(instance as usize) as usize;
                 // SAFETY: the instance owns PACKED_LEN values from its state address.
                 std::slice::from_raw_parts_mut((*d).plugin_state.add(adr), PACKED_LEN)

@@ -62,7 +62,11 @@ enum Command {
         duration: f64,
         /// A horizontal push on the torso: start time (s), impulse (N·s, sign = direction,
         /// + forward) and duration (s, default 0.1). Repeatable.
-        #[arg(long, value_name = "T,IMPULSE_NS[,DURATION_S]")]
+        #[arg(
+            long,
+            value_name = "T,IMPULSE_NS[,DURATION_S]",
+            allow_hyphen_values = true
+        )]
         push: Vec<Push>,
         /// Gaussian sensor noise with this seed (§4.1). σ: joint velocity 0.05 rad/s, IMU
         /// pitch 0.005 rad, pitch rate 0.02 rad/s, acceleration 0.1 m/s², foot touch force
@@ -151,7 +155,8 @@ enum Command {
             long,
             default_value_t = 0.002,
             value_name = "STEP",
-            requires = "shifts"
+            requires = "shifts",
+            allow_negative_numbers = true
         )]
         shift_step: f64,
         #[command(flatten)]
@@ -195,6 +200,10 @@ struct PlacementArg {
 }
 
 fn main() -> ExitCode {
+    // Die quietly on a closed pipe (`slipwalk walk … | head`), as Unix tools do, instead of
+    // panicking in println!.
+    // SAFETY: resets one signal's disposition before any thread is started.
+    unsafe { libc::signal(libc::SIGPIPE, libc::SIG_DFL) };
     let result = match Cli::parse().command {
         Command::Slip { steps, out } => slip(steps, &out),
         Command::Margins {
@@ -333,10 +342,16 @@ fn falls_runs(
         Some(_) if !step.is_finite() => Err("--shift-step must be finite".into()),
         Some(count) => Ok(Runs::Shifts { count, step }),
         None if seeds == 0 => Err("--seeds must be at least 1".into()),
-        None => Ok(Runs::Noise {
-            seeds: first..=first.saturating_add(seeds - 1),
-            scale,
-        }),
+        None => match first.checked_add(seeds - 1) {
+            Some(last) => Ok(Runs::Noise {
+                seeds: first..=last,
+                scale,
+            }),
+            None => Err(format!(
+                "--first {first} with --seeds {seeds} runs past the largest seed, {}",
+                u64::MAX
+            )),
+        },
     }
 }
 
@@ -355,13 +370,14 @@ fn falls(
         duration,
         placement,
     };
+    // Before the runs, which take minutes: a bad --out fails at once.
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let report = fall_cause::run_falls(&plan, |done, total| {
         eprint!("\rslipwalk falls: {done}/{total} runs");
     });
     // Ends the progress line, also before an error.
     eprintln!();
     let report = report.map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let text = report.markdown();
     write(&out.join("falls.md"), &text)?;
     falls_figure::write(&report, &out.join("falls.png"))?;
@@ -370,9 +386,14 @@ fn falls(
     Ok(())
 }
 
+/// The most steps `slip` takes (its 2 ms trajectory is kept in memory).
+const MAX_SLIP_STEPS: usize = 10_000;
+
 fn slip(steps: usize, out: &Path) -> Result<(), String> {
-    if steps == 0 {
-        return Err("--steps must be at least 1".into());
+    if !(1..=MAX_SLIP_STEPS).contains(&steps) {
+        return Err(format!(
+            "--steps must be in [1, {MAX_SLIP_STEPS}], got {steps}"
+        ));
     }
     let experiment = SlipExperiment {
         steps,
@@ -401,12 +422,14 @@ fn summary(experiment: &SlipExperiment, run: &SlipRun) -> serde_json::Value {
     let m = slip_experiment::metrics(run);
     let solve: Vec<f64> = run.steps.iter().map(|s| s.solve_us).collect();
     let spread = stats::spread(&solve);
+    // The errors are from touchdown 2 on: null for a one-step run.
+    let measured = |v: f64| (run.steps.len() >= 2).then_some(v);
     serde_json::json!({
         "steps": run.steps.len(),
         "converged_steps": m.converged_steps,
-        "max_velocity_error_mps": m.max_velocity_error,
-        "max_vy_error_mps": m.max_vy_error,
-        "max_height_error_m": m.max_height_error,
+        "max_velocity_error_mps": measured(m.max_velocity_error),
+        "max_vy_error_mps": measured(m.max_vy_error),
+        "max_height_error_m": measured(m.max_height_error),
         "max_leg_length_m": m.max_leg_length,
         "l_slack_m": experiment.params.l_slack,
         "mean_ks1": m.mean_u[0], "mean_ks2": m.mean_u[1], "mean_b1": m.mean_u[2], "mean_b2": m.mean_u[3],

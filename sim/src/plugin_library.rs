@@ -3,15 +3,17 @@
 //! running executable or one directory up (`target/release/` for both `slipwalk` and test
 //! executables in `target/release/deps/`).
 
-use std::path::PathBuf;
+use std::ffi::{CStr, CString};
+use std::os::unix::ffi::OsStrExt;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
-
-use mujoco_rs::wrappers::mj_plugin::load_plugin_library;
 
 /// Overrides where the library is looked for.
 pub const ENV: &str = "SLIPWALK_MUJOCO_PLUGIN";
 /// The file name cargo gives the cdylib.
 pub const FILE: &str = "libslipwalk_mujoco.so";
+/// The plugin the library registers.
+pub const PLUGIN: &str = "slipwalk.walker";
 
 /// The library's path, if it exists.
 pub fn path() -> Result<PathBuf, String> {
@@ -41,10 +43,38 @@ pub fn path() -> Result<PathBuf, String> {
 /// Load the library once per process (MuJoCo keeps the registration).
 pub fn load() -> Result<(), String> {
     static LOADED: OnceLock<Result<(), String>> = OnceLock::new();
-    LOADED
-        .get_or_init(|| {
-            let p = path()?;
-            load_plugin_library(&p).map_err(|e| format!("{}: {e}", p.display()))
-        })
-        .clone()
+    LOADED.get_or_init(|| open(&path()?)).clone()
+}
+
+/// `dlopen`s `path`, as `mj_loadPluginLibrary` does, and checks that [`PLUGIN`] is
+/// registered then: MuJoCo's own loader ends the process on a file it cannot load.
+pub fn open(path: &Path) -> Result<(), String> {
+    let name = CString::new(path.as_os_str().as_bytes())
+        .map_err(|_| format!("{}: the path holds a NUL byte", path.display()))?;
+    // SAFETY: a NUL-terminated path; the handle is kept for the process's lifetime (the
+    // library's constructor registers the plugin with MuJoCo).
+    let handle = unsafe { libc::dlopen(name.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+    if handle.is_null() {
+        // SAFETY: dlerror returns NULL or a NUL-terminated message of the failed dlopen.
+        let why = unsafe { libc::dlerror() };
+        let why = if why.is_null() {
+            "unknown error".into()
+        } else {
+            unsafe { CStr::from_ptr(why) }
+                .to_string_lossy()
+                .into_owned()
+        };
+        return Err(format!("cannot load {}: {why}", path.display()));
+    }
+    let plugin = CString::new(PLUGIN).expect("no NUL in the plugin's name");
+    let mut slot = -1;
+    // SAFETY: a NUL-terminated name and a valid slot pointer.
+    let found = unsafe { mujoco_rs::mujoco_c::mjp_getPlugin(plugin.as_ptr(), &mut slot) };
+    if found.is_null() {
+        return Err(format!(
+            "{} loads but registers no {PLUGIN} plugin (is it {FILE}? set {ENV})",
+            path.display()
+        ));
+    }
+    Ok(())
 }

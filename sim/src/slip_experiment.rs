@@ -6,7 +6,8 @@
 //! weighted 15 times less than `v_x`, see `ResidualScales`):
 //! - velocity profile (Fig. 4b: slow start, acceleration, steady walk; then a short
 //!   deceleration to show §2.4's stiffness claim both ways): 0.2 m/s at touchdown 1, +0.01 m/s
-//!   per step to 0.3 m/s (touchdown 11), held, then −0.01 m/s per step from touchdown 17 on.
+//!   per step to 0.3 m/s (touchdown 11), held, then −0.01 m/s per step from touchdown 17 on,
+//!   back to 0.2 m/s (touchdown 26) and held for longer runs.
 //!   Steeper ramps (0.015 m/s per step down, 0.04–0.08 up) were tried and are out of one
 //!   step's reach: the foot placement (Eq. 5) is fixed at the previous touchdown and the
 //!   stiffness alone moves `v_x` by only about 0.01 m/s per step;
@@ -67,12 +68,12 @@ impl Default for SlipExperiment {
 }
 
 impl SlipExperiment {
-    /// `X_d^n` for touchdown `n ≥ 1`.
+    /// `X_d^n` for touchdown `n ≥ 1`: the deceleration ends at the start velocity.
     pub fn desired(&self, n: usize) -> TouchdownState {
         let a = self.acceleration_per_step;
         let up = (self.start_velocity + a * (n as f64 - 1.0)).min(self.walk_velocity);
         let down = self.walk_velocity - a * (n as f64 + 1.0 - self.deceleration_step as f64);
-        let v = up.min(down);
+        let v = up.min(down.max(self.start_velocity));
         let height = if n < self.height_switch_step {
             self.heights.0
         } else {
@@ -270,5 +271,21 @@ pub fn metrics(run: &SlipRun) -> Metrics {
             .chain(run.steps.iter().map(|s| s.max_leg_length))
             .fold(0.0, f64::max),
         mean_u: run.steps.iter().map(|s| s.u).sum::<SpringParams>() / n,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_profile_ramps_up_holds_and_comes_back_to_the_start_velocity() {
+        let e = SlipExperiment::default();
+        let v = |n| e.desired(n)[0];
+        assert!((v(1) - 0.2).abs() < 1e-12 && (v(11) - 0.3).abs() < 1e-12);
+        assert!((v(16) - 0.3).abs() < 1e-12 && (v(17) - 0.29).abs() < 1e-12);
+        assert!((v(20) - 0.26).abs() < 1e-12);
+        // Longer runs: down to 0.2 m/s at touchdown 26, then held.
+        assert!((v(26) - 0.2).abs() < 1e-12 && (v(200) - 0.2).abs() < 1e-12);
     }
 }

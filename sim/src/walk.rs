@@ -35,8 +35,10 @@ use crate::walk_summary::{self, Summary};
 use crate::walk_video::{Video, VideoRecorder, VideoSettings};
 use crate::walker::Walker;
 
-/// The controller period (s), paper §1.
-pub const CONTROL_PERIOD: f64 = 0.002;
+pub use slipwalk::io::CONTROL_PERIOD;
+/// The longest run (simulated s): its per-tick log, about 0.55 kB a tick, is kept in memory
+/// (1 GB for an hour).
+pub const MAX_DURATION: f64 = 3600.0;
 /// Runs longer than this (simulated s) show a progress bar when asked for.
 const PROGRESS_MIN_DURATION: f64 = 3.0;
 
@@ -224,19 +226,29 @@ pub struct WalkRun {
 
 /// Physics steps per control tick: `round(0.002 / dt)`, which must be exact.
 pub fn steps_per_tick(dt: f64) -> Result<usize, WalkError> {
-    let n = (CONTROL_PERIOD / dt).round();
-    if !dt.is_finite() || dt <= 0.0 || n < 1.0 || (n * dt - CONTROL_PERIOD).abs() > 1e-9 {
-        return Err(WalkError::Timestep(dt));
-    }
-    Ok(n as usize)
+    slipwalk::io::steps_per_period(dt).ok_or(WalkError::Timestep(dt))
 }
 
 fn validate(options: &WalkOptions) -> Result<(), WalkError> {
-    if !options.duration.is_finite() || options.duration <= 0.0 {
-        return Err(WalkError::Options("--duration must be > 0".into()));
+    let d = options.duration;
+    if !(d.is_finite() && (CONTROL_PERIOD..=MAX_DURATION).contains(&d)) {
+        return Err(WalkError::Options(format!(
+            "--duration must be finite, at least one control period ({CONTROL_PERIOD} s) and at \
+             most {MAX_DURATION} s (the per-tick log is kept in memory), got {d}"
+        )));
     }
-    if !options.speed.is_finite() {
-        return Err(WalkError::Options("--speed must be finite".into()));
+    let speed = options.speed;
+    if !(speed.is_finite() && (0.0..=Config::MAX_SPEED).contains(&speed)) {
+        return Err(WalkError::Options(format!(
+            "--speed must be in [0, {}] m/s, got {speed}",
+            Config::MAX_SPEED
+        )));
+    }
+    if let Some(late) = options.pushes.iter().find(|p| p.time >= d) {
+        return Err(WalkError::Options(format!(
+            "--push at {} s starts after the run's end ({d} s)",
+            late.time
+        )));
     }
     if !(options.noise_scale.is_finite() && options.noise_scale >= 0.0) {
         return Err(WalkError::Options(
@@ -273,6 +285,13 @@ pub fn load_model(path: &std::path::Path, driver: Driver) -> Result<MjModel, Wal
             Ok(()) => e.to_string(),
         },
     })?;
+    if name_binding::id(&model, MjtObjBase::mjOBJ_BODY, "torso").is_err() {
+        return Err(WalkError::Options(format!(
+            "{} has no robot (no body named \"torso\"): include models/biped.xml or \
+             biped_large.xml as models/README.md shows",
+            path.display()
+        )));
+    }
     let groups = plugin_actuators::plugin_groups(&model);
     match driver {
         Driver::InProcess => model.opt_mut().disableactuator |= groups,
@@ -314,6 +333,15 @@ fn parsed_or<T: std::str::FromStr>(value: &str, unset: T, bad: T) -> T {
     }
 }
 
+/// A plugin config value as the user wrote it, or "unset".
+fn shown(value: &str) -> String {
+    if value.is_empty() {
+        "unset".into()
+    } else {
+        format!("{value:?}")
+    }
+}
+
 /// The plugin runs with the scene's `<config>`: options it would have to know must agree.
 fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), WalkError> {
     let speed = plugin_config(model, "speed");
@@ -334,9 +362,10 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
             options.speed
         ))
     } else if noise_value != options.noise {
+        let seed = options.noise.map_or("off".into(), |s| s.to_string());
         Some(format!(
-            "--noise {:?} but the plugin's noise is {noise:?}",
-            options.noise
+            "--noise {seed} but the plugin's noise is {}",
+            shown(&noise)
         ))
     } else if options.noise_scale != 1.0 {
         Some(format!(
@@ -345,19 +374,31 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
         ))
     } else if qp_value != options.qp {
         Some(format!(
-            "--qp {:?} but the plugin's qp is {qp:?}",
-            options.qp
+            "--qp {} but the plugin's qp is {}",
+            options.qp,
+            shown(&qp)
         ))
     } else if placement_value != options.placement {
         Some(format!(
-            "--placement {} but the plugin's placement is {placement:?}",
-            options.placement
+            "--placement {} but the plugin's placement is {}",
+            options.placement,
+            shown(&placement)
         ))
     } else {
+        // The plugin's "auto" (or unset) robot is the preset of the model's mass.
+        let plugin_robot = match robot.as_str() {
+            "" | "auto" => Robot::from_mass(sensor_map::total_mass(model)),
+            name => name.parse().ok(),
+        };
         options
             .robot
-            .filter(|r| !robot.is_empty() && robot != "auto" && robot != r.as_str())
-            .map(|r| format!("--robot {r} but the plugin's robot is {robot}"))
+            .filter(|r| plugin_robot != Some(*r))
+            .map(|r| match plugin_robot {
+                Some(p) if robot.is_empty() || robot == "auto" => {
+                    format!("--robot {r} but the plugin's robot is auto, here {p}")
+                }
+                _ => format!("--robot {r} but the plugin's robot is {}", shown(&robot)),
+            })
     };
     match mismatch {
         Some(m) => Err(WalkError::Options(format!(

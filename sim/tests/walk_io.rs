@@ -369,7 +369,7 @@ fn noise_scale_and_placement_are_checked() {
     };
     let message = walk::run(&predicted).unwrap_err().to_string();
     assert!(
-        message.contains("--placement predicted but the plugin's placement is \"\""),
+        message.contains("--placement predicted but the plugin's placement is unset"),
         "{message}"
     );
 }
@@ -385,7 +385,7 @@ fn negative_options_reach_the_range_checks() {
         ),
         (
             &["walk", "--scene", "flat", "--inprocess", "--duration", "-1"],
-            "--duration must be > 0",
+            "--duration must be finite, at least one control period (0.002 s)",
         ),
         (
             &["falls", "--seeds", "1", "--noise-scale", "-1"],
@@ -430,6 +430,75 @@ fn bad_scenes_are_errors() {
         ..WalkOptions::new(scene::resolve("flat").unwrap())
     });
     assert!(matches!(run, Err(WalkError::Options(_))));
+
+    // A scene without the robot says so first, whichever driver.
+    let empty = temp_scene(
+        "no-robot",
+        "<worldbody><geom type=\"plane\" size=\"1 1 1\"/></worldbody>",
+    );
+    for driver in [Driver::Plugin, Driver::InProcess] {
+        let message = walk::run(&WalkOptions {
+            driver,
+            ..WalkOptions::new(empty.clone())
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(
+            message.contains("has no robot (no body named \"torso\")"),
+            "{message}"
+        );
+    }
+}
+
+/// Durations the log cannot hold or that make no tick, and pushes after the end, are refused
+/// before the scene is loaded.
+#[test]
+fn durations_and_pushes_outside_the_run_are_refused() {
+    let flat = scene::resolve("flat").unwrap();
+    for duration in [0.0001, f64::INFINITY, 1e9, walk::MAX_DURATION + 1.0] {
+        let (run, _) = run_limp(&WalkOptions {
+            duration,
+            ..WalkOptions::new(flat.clone())
+        });
+        let message = run.unwrap_err().to_string();
+        assert!(
+            message.contains("--duration must be finite"),
+            "{duration}: {message}"
+        );
+    }
+    let (run, _) = run_limp(&WalkOptions {
+        duration: 1.0,
+        pushes: vec!["1.5,2".parse().unwrap()],
+        ..WalkOptions::new(flat)
+    });
+    let message = run.unwrap_err().to_string();
+    assert!(
+        message.contains("--push at 1.5 s starts after the run's end (1 s)"),
+        "{message}"
+    );
+}
+
+/// The plugin picks its robot from the model's mass unless its <config> names one: a --robot
+/// that differs is an error, not ignored.
+#[test]
+fn a_robot_the_plugin_does_not_run_is_refused() {
+    let flat = scene::resolve("flat").unwrap();
+    let large = WalkOptions {
+        driver: Driver::Plugin,
+        robot: Some(slipwalk_sim::robot_preset::Robot::Large),
+        duration: 0.1,
+        ..WalkOptions::new(flat.clone())
+    };
+    let message = walk::run(&large).unwrap_err().to_string();
+    assert!(
+        message.contains("--robot large but the plugin's robot is auto, here paper"),
+        "{message}"
+    );
+    let paper = WalkOptions {
+        robot: Some(slipwalk_sim::robot_preset::Robot::Paper),
+        ..large
+    };
+    assert!(walk::run(&paper).is_ok());
 }
 
 #[test]

@@ -80,6 +80,41 @@ def test_bad_config_raises_value_error_naming_key_and_value(key, value, capfd):
     assert f"config key '{key}' = '{value}'" in text, text
 
 
+@pytest.mark.parametrize("timestep", ["0.0007", "0.00125", "0.004"])
+def test_a_timestep_that_does_not_divide_the_control_period_is_refused(timestep, capfd):
+    scene = plugin_scene("").replace("<extension>", f'<option timestep="{timestep}"/><extension>')
+    with pytest.raises(ValueError) as e:
+        mujoco.MjModel.from_xml_string(scene)
+    text = str(e.value) + capfd.readouterr().err
+    assert f"config key 'timestep' = '{timestep}'" in text and "must divide" in text, text
+
+
+def test_a_rewound_clock_restarts_the_controller_instead_of_freezing_it():
+    """mj_setState back to 1 s after walking to 2 s: the controller's state is from the
+    future; it starts over (with a warning) rather than holding its last torque."""
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    d = start(m)
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    walk_to(m, d, 1.0)
+    saved = np.empty(mujoco.mj_stateSize(m, spec))
+    mujoco.mj_getState(m, d, saved, spec)
+    walk_to(m, d, 2.0)
+    warnings = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(warnings.append)
+    try:
+        mujoco.mj_setState(m, d, saved, spec)
+        forces = []
+        for _ in range(100):
+            mujoco.mj_step(m, d)
+            forces.append(tuple(d.actuator_force[m.actuator_plugin >= 0]))
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    assert len(warnings) == 1 and "time went back" in warnings[0], warnings
+    # 100 physics steps are 50 control ticks: the torque follows them.
+    assert len(set(forces)) > 10, len(set(forces))
+
+
 def test_good_config_compiles():
     m = mujoco.MjModel.from_xml_string(plugin_scene('<config key="speed" value="0.2"/>'))
     start(m)
