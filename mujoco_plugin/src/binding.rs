@@ -206,6 +206,33 @@ impl Binding {
                 ),
             ));
         }
+        // Another walker on these joints would add its torques to ours.
+        // SAFETY: as above; `plugin` has one entry per instance.
+        let walkers = unsafe { array(m.plugin, m.nplugin as usize) };
+        let ours = walkers[instance as usize];
+        let rival = (0..nu).find(|&a| {
+            let other = aplugin[a];
+            other >= 0
+                && other != instance
+                && walkers[other as usize] == ours
+                && atrntype[a] == mjtTrn::mjTRN_JOINT as i32
+                && joint_ids.contains(&(atrnid[2 * a] as usize))
+        });
+        if let Some(a) = rival {
+            let joint = joint_ids
+                .iter()
+                .position(|&j| j == atrnid[2 * a] as usize)
+                .map_or("", |k| names.joints[k].as_str());
+            return Err(err(
+                "joints",
+                &joints_value,
+                format!(
+                    "joint '{joint}' is also driven by actuator {a} of slipwalk.walker instance \
+                     #{}: one walker per robot",
+                    aplugin[a]
+                ),
+            ));
+        }
         // SAFETY: as above; the gyro's object is a site.
         let mass = unsafe {
             let site = sobjid[gyro_id] as usize;

@@ -115,6 +115,25 @@ def test_a_rewound_clock_restarts_the_controller_instead_of_freezing_it():
     assert len(set(forces)) > 10, len(set(forces))
 
 
+def test_two_walkers_on_one_robot_are_refused(capfd):
+    joints = ["hip_r", "knee_r", "hip_l", "knee_l"]
+    actuators = "".join(
+        f'<plugin name="{w}_{j}" joint="{j}" plugin="slipwalk.walker" instance="{w}"/>'
+        for w in ["a", "b"]
+        for j in joints
+    )
+    scene = f"""<mujoco>
+  <include file="{MODELS / 'biped.xml'}"/>
+  <extension><plugin plugin="slipwalk.walker"><instance name="a"/><instance name="b"/></plugin></extension>
+  <actuator>{actuators}</actuator>
+  <worldbody><geom type="plane" size="0 0 0.05"/></worldbody>
+</mujoco>"""
+    with pytest.raises(ValueError) as e:
+        mujoco.MjModel.from_xml_string(scene)
+    text = str(e.value) + capfd.readouterr().err
+    assert "is also driven by actuator" in text and "one walker per robot" in text, text
+
+
 def test_good_config_compiles():
     m = mujoco.MjModel.from_xml_string(plugin_scene('<config key="speed" value="0.2"/>'))
     start(m)
