@@ -359,7 +359,7 @@ impl RobotConfig {
         }
         self.controller()?
             .validate()
-            .map_err(|e| ConfigError(e.to_string()))?;
+            .map_err(|e| ConfigError(format!("controller.{}: {}", e.field, e.message)))?;
         let load = crate::bus_load::cycle_load(self).fraction;
         check(load <= 1.0, || {
             format!(
@@ -423,6 +423,6 @@ mod tests {
         });
         assert!(e.contains("same bit"), "{e}");
         let e = with(&|c| c.controller.speed = 99.0);
-        assert!(e.contains("speed"), "{e}");
+        assert!(e.starts_with("controller.speed: must be in [0, 2]"), "{e}");
     }
 }

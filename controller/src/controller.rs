@@ -154,10 +154,15 @@ impl Controller {
                 hqp_us = solve_start.elapsed().as_secs_f64() * 1e6;
                 match solved {
                     // Inputs finite but far out of range can still overflow the model to
-                    // NaN: never send those torques.
+                    // NaN: never send those torques; the estimate is lost, so the fault holds
+                    // (as a fall's) until `reset`.
                     Ok(result) if !result.torque.iter().all(|t| t.is_finite()) => {
-                        out.torque = [0.0; 4];
-                        Status::Fault
+                        self.gait.fault();
+                        let status = self.damp(&qd, &mut out.torque);
+                        if !out.torque.iter().all(|t| t.is_finite()) {
+                            out.torque = [0.0; 4];
+                        }
+                        status
                     }
                     Ok(result) => {
                         for (t, r) in out.torque.iter_mut().zip(result.torque) {
@@ -275,6 +280,10 @@ mod tests {
                     out.torque.iter().all(|t| t.is_finite()),
                     "tick {k}: {out:?}"
                 );
+                if faulted {
+                    // A fault holds until reset.
+                    assert_eq!(out.status, Status::Fault, "tick {k}");
+                }
                 faulted |= out.status == Status::Fault;
             }
             assert!(faulted, "joint {joint}: angle {angle}, rate {rate}");

@@ -374,6 +374,12 @@ impl Gait {
         self.step.map_or(0.0, |s| s.sample.time)
     }
 
+    /// Gives up: the fault of a fall, until [`Gait::reset`] (the controller's, for a state
+    /// it cannot use).
+    pub fn fault(&mut self) {
+        self.phase = Phase::Fault;
+    }
+
     /// Whether the step's landing time has passed without a touchdown (§2.4's late
     /// touchdown): the CoM then comes down and unloads the stance foot on purpose.
     pub fn late(&self) -> bool {

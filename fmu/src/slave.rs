@@ -256,7 +256,10 @@ impl Slave {
             Controller::new(r.parameters.apply(Config::paper())).map_err(FmuError::Config)?;
         // A run of known length does not allocate while it steps.
         let ticks = r.stop_time.map_or(0, |stop| {
-            (((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize + 1).min(1 << 24)
+            // `as` saturates; a stopTime past usize's ticks reserves the cap.
+            (((stop - r.start_time) / CONTROL_PERIOD).ceil() as usize)
+                .saturating_add(1)
+                .min(1 << 24)
         });
         self.log.clear();
         reserve_log(&mut self.log, ticks)?;

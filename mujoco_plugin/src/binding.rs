@@ -206,17 +206,27 @@ impl Binding {
                 ),
             ));
         }
-        // Another walker on these joints would add its torques to ours.
+        // Another walker on these joints in the same actuator group would add its torques to
+        // ours (in another group, disabling one group leaves one walker).
         // SAFETY: as above; `plugin` has one entry per instance.
-        let walkers = unsafe { array(m.plugin, m.nplugin as usize) };
+        let (walkers, groups) = unsafe {
+            (
+                array(m.plugin, m.nplugin as usize),
+                array(m.actuator_group, nu),
+            )
+        };
         let ours = walkers[instance as usize];
         let rival = (0..nu).find(|&a| {
             let other = aplugin[a];
+            let joint = atrnid[2 * a] as usize;
             other >= 0
                 && other != instance
                 && walkers[other as usize] == ours
                 && atrntype[a] == mjtTrn::mjTRN_JOINT as i32
-                && joint_ids.contains(&(atrnid[2 * a] as usize))
+                && joint_ids
+                    .iter()
+                    .position(|&j| j == joint)
+                    .is_some_and(|k| groups[actuators[k]] == groups[a])
         });
         if let Some(a) = rival {
             let joint = joint_ids

@@ -95,24 +95,25 @@ fn config_value(m: *const mjModel, instance: c_int, key: &str) -> String {
 ///
 /// # Safety
 /// `m` is a compiled model with plugin instance `instance`.
-unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, ConfigValueError> {
-    let config = WalkerConfig::parse(|key| config_value(m, instance, key))?;
+unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, String> {
+    let text = |e: ConfigValueError| e.to_string();
+    let config = WalkerConfig::parse(|key| config_value(m, instance, key)).map_err(text)?;
     // SAFETY: per the contract.
     let timestep = unsafe { (*m).opt.timestep };
     if slipwalk::io::steps_per_period(timestep).is_none() {
-        return Err(ConfigValueError {
-            key: "timestep",
-            value: timestep.to_string(),
-            reason: "the model's <option timestep> must divide the 2 ms control period".into(),
-        });
+        return Err(format!(
+            "the model's <option timestep=\"{timestep}\"> must divide the 2 ms control period"
+        ));
     }
     // SAFETY: per the contract.
-    let binding = unsafe { Binding::new(&*m, instance, &config.names)? };
-    let controller_config = config.controller_config(binding.mass)?;
-    let controller = Controller::new(controller_config).map_err(|e| ConfigValueError {
-        key: "robot",
-        value: String::new(),
-        reason: e.to_string(),
+    let binding = unsafe { Binding::new(&*m, instance, &config.names) }.map_err(text)?;
+    let controller_config = config.controller_config(binding.mass).map_err(text)?;
+    let controller = Controller::new(controller_config).map_err(|e| {
+        text(ConfigValueError {
+            key: "robot",
+            value: String::new(),
+            reason: e.to_string(),
+        })
     })?;
     Ok(Instance::new(controller, binding, config.noise))
 }

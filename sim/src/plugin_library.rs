@@ -19,8 +19,10 @@ pub const PLUGIN: &str = "slipwalk.walker";
 pub fn path() -> Result<PathBuf, String> {
     if let Some(p) = std::env::var_os(ENV) {
         let p = PathBuf::from(p);
+        // dlopen searches the library path for a name without a slash.
         return if p.is_file() {
-            Ok(p)
+            p.canonicalize()
+                .map_err(|e| format!("{ENV}={}: {e}", p.display()))
         } else {
             Err(format!("{ENV}={} is not a file", p.display()))
         };

@@ -116,14 +116,19 @@ impl SensorMap {
     }
 }
 
-/// [`CONTACT_THRESHOLD_WEIGHTS`] × the model's weight (N).
+/// [`CONTACT_THRESHOLD_WEIGHTS`] × the robot's weight (N).
 pub fn contact_threshold(model: &MjModel) -> f64 {
     let gravity = model.opt().gravity;
     let g = (gravity[0].powi(2) + gravity[1].powi(2) + gravity[2].powi(2)).sqrt();
-    CONTACT_THRESHOLD_WEIGHTS * total_mass(model) * g
+    CONTACT_THRESHOLD_WEIGHTS * robot_mass(model) * g
 }
 
-/// The compiled model's total mass (kg).
-pub fn total_mass(model: &MjModel) -> f64 {
-    model.body_subtreemass()[0]
+/// The robot's mass (kg): the subtree of the `torso`'s root body, as the plugin weighs it
+/// (other moving bodies of the scene do not count); the whole model's without a torso.
+pub fn robot_mass(model: &MjModel) -> f64 {
+    let subtree = model.body_subtreemass();
+    match crate::name_binding::id(model, MjtObjBase::mjOBJ_BODY, "torso") {
+        Ok(torso) => subtree[model.body_rootid()[torso] as usize],
+        Err(_) => subtree[0],
+    }
 }

@@ -387,7 +387,7 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
     } else {
         // The plugin's "auto" (or unset) robot is the preset of the model's mass.
         let plugin_robot = match robot.as_str() {
-            "" | "auto" => Robot::from_mass(sensor_map::total_mass(model)),
+            "" | "auto" => Robot::from_mass(sensor_map::robot_mass(model)),
             name => name.parse().ok(),
         };
         options
@@ -482,7 +482,7 @@ where
     if options.driver == Driver::Plugin {
         check_plugin_options(&model, options)?;
     }
-    let mass = sensor_map::total_mass(&model);
+    let mass = sensor_map::robot_mass(&model);
     let robot = match options.robot {
         Some(r) => r,
         None => Robot::from_mass(mass).ok_or(WalkError::Robot(mass))?,

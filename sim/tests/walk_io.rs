@@ -237,7 +237,7 @@ fn push_applies_its_impulse_in_its_window() {
         assert_eq!(t.push_force != 0.0, inside, "t {}", t.time);
     }
     let model = walk::load_model(&options.scene.path, walk::Driver::InProcess).unwrap();
-    let mass = sensor_map::total_mass(&model);
+    let mass = sensor_map::robot_mass(&model);
     for t in &run.ticks {
         let expected = push.impulse * ((t.time - push.time) / push.duration).clamp(0.0, 1.0);
         let momentum = mass * t.truth.com_vel[0];
@@ -499,6 +499,32 @@ fn a_robot_the_plugin_does_not_run_is_refused() {
         ..large
     };
     assert!(walk::run(&paper).is_ok());
+    // A 2 kg crate in the scene is not the robot's: the plugin and the runner both weigh the
+    // torso's subtree, and agree on `paper` with or without --robot.
+    let crate_scene = temp_scene(
+        "crate",
+        &format!(
+            "{}<include file=\"{}\"/><worldbody><geom type=\"plane\" size=\"0 0 0.05\"/>\
+             <body pos=\"2 0 0.1\"><freejoint/><inertial pos=\"0 0 0\" mass=\"2\" \
+             diaginertia=\"0.01 0.01 0.01\"/><geom type=\"box\" size=\"0.1 0.1 0.1\"/>\
+             </body></worldbody>",
+            robot_include(),
+            models().join("walker.xml").display()
+        ),
+    );
+    for robot in [None, Some(slipwalk_sim::robot_preset::Robot::Paper)] {
+        let run = walk::run(&WalkOptions {
+            robot,
+            scene: crate_scene.clone(),
+            ..paper.clone()
+        });
+        let robot_run = run.map(|r| r.summary.robot);
+        assert_eq!(
+            robot_run,
+            Ok(slipwalk_sim::robot_preset::Robot::Paper),
+            "{robot:?}"
+        );
+    }
 }
 
 #[test]

@@ -86,7 +86,7 @@ def test_a_timestep_that_does_not_divide_the_control_period_is_refused(timestep,
     with pytest.raises(ValueError) as e:
         mujoco.MjModel.from_xml_string(scene)
     text = str(e.value) + capfd.readouterr().err
-    assert f"config key 'timestep' = '{timestep}'" in text and "must divide" in text, text
+    assert f'<option timestep="{timestep}"> must divide the 2 ms' in text, text
 
 
 def test_a_rewound_clock_restarts_the_controller_instead_of_freezing_it():
@@ -115,23 +115,37 @@ def test_a_rewound_clock_restarts_the_controller_instead_of_freezing_it():
     assert len(set(forces)) > 10, len(set(forces))
 
 
-def test_two_walkers_on_one_robot_are_refused(capfd):
+def two_walkers(group_b: int) -> str:
     joints = ["hip_r", "knee_r", "hip_l", "knee_l"]
     actuators = "".join(
-        f'<plugin name="{w}_{j}" joint="{j}" plugin="slipwalk.walker" instance="{w}"/>'
-        for w in ["a", "b"]
+        f'<plugin name="{w}_{j}" joint="{j}" plugin="slipwalk.walker" instance="{w}" '
+        f'group="{group}"/>'
+        for w, group in [("a", 1), ("b", group_b)]
         for j in joints
     )
-    scene = f"""<mujoco>
+    return f"""<mujoco>
   <include file="{MODELS / 'biped.xml'}"/>
   <extension><plugin plugin="slipwalk.walker"><instance name="a"/><instance name="b"/></plugin></extension>
   <actuator>{actuators}</actuator>
   <worldbody><geom type="plane" size="0 0 0.05"/></worldbody>
 </mujoco>"""
+
+
+def test_two_walkers_on_one_robot_are_refused(capfd):
     with pytest.raises(ValueError) as e:
-        mujoco.MjModel.from_xml_string(scene)
+        mujoco.MjModel.from_xml_string(two_walkers(group_b=1))
     text = str(e.value) + capfd.readouterr().err
     assert "is also driven by actuator" in text and "one walker per robot" in text, text
+
+
+def test_two_walkers_in_separate_actuator_groups_compile():
+    """Disabling one group leaves one walker: a host may switch between them."""
+    m = mujoco.MjModel.from_xml_string(two_walkers(group_b=2))
+    m.opt.disableactuator = 1 << 2
+    d = start(m)
+    for _ in range(1000):
+        mujoco.mj_step(m, d)
+    assert d.qpos[1] > 0.3  # walker a alone keeps the robot up
 
 
 def test_good_config_compiles():
