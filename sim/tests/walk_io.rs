@@ -450,28 +450,31 @@ fn bad_scenes_are_errors() {
     }
 }
 
+/// The error of a run that must be refused.
+fn limp_error(options: &WalkOptions) -> String {
+    run_limp(options).0.unwrap_err().to_string()
+}
+
 /// Durations the log cannot hold or that make no tick, and pushes after the end, are refused
 /// before the scene is loaded.
 #[test]
 fn durations_and_pushes_outside_the_run_are_refused() {
     let flat = scene::resolve("flat").unwrap();
     for duration in [0.0001, f64::INFINITY, 1e9, walk::MAX_DURATION + 1.0] {
-        let (run, _) = run_limp(&WalkOptions {
+        let message = limp_error(&WalkOptions {
             duration,
             ..WalkOptions::new(flat.clone())
         });
-        let message = run.unwrap_err().to_string();
         assert!(
             message.contains("--duration must be finite"),
             "{duration}: {message}"
         );
     }
-    let (run, _) = run_limp(&WalkOptions {
+    let message = limp_error(&WalkOptions {
         duration: 1.0,
         pushes: vec!["1.5,2".parse().unwrap()],
         ..WalkOptions::new(flat)
     });
-    let message = run.unwrap_err().to_string();
     assert!(
         message.contains("--push at 1.5 s starts after the run's end (1 s)"),
         "{message}"
