@@ -24,8 +24,8 @@
 //!   from the measured one and the desired height, warm-started from the last `u`; the line
 //!   through the old and the new foothold, and the parabola through the last three footholds
 //!   at the new one, give the two ground slopes whose friction cones the whole-body controller
-//!   keeps to ([`crate::foothold_slopes`]; clamped to [`GaitParams::max_slope`]; a drop of more than
-//!   [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope); for the first
+//!   keeps to ([`crate::foothold_slopes`]; clamped to [`GaitParams::max_slope`]; a drop of
+//!   more than [`GaitParams::drop_for_max_slope`] counts as the steepest down-slope); for the first
 //!   [`GaitParams::settle_time`] of a stance the cones are narrowed by
 //!   [`GaitParams::settle_margin`] on both sides.
 //! - **Recovery step**: a swing whose CoM velocity is more than
@@ -39,7 +39,8 @@
 //!   [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
 //!   after it, Eq. 5 uses the episode's gains and the swing foot a stiffer PD
 //!   ([`crate::push_episode`]).
-//! - **Fault**: pitch or CoM height out of range; the controller damps the joints.
+//! - **Fault**: pitch or CoM height out of range, or a state the controller cannot use
+//!   ([`Gait::fault`]); the controller damps the joints until a reset.
 
 use crate::foothold_slopes::FootholdSlopes;
 use crate::model::{Foot, ModelTerms};
