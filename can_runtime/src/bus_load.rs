@@ -18,24 +18,25 @@ pub struct Load {
     pub fraction: f64,
 }
 
-/// The cyclic traffic of `config`: SYNC, 4 RPDO1 (4 B), 4 TPDO1 (8 B), the IMU and switch
-/// frames, plus the heartbeats averaged per cycle.
+/// Worst-case bits from the start of the SYNC to the end of the last frame the master reads
+/// after it: the SYNC, 4 TPDO1 (8 B), the IMU and switch frames.
+pub fn read_window_bits(config: &RobotConfig) -> u32 {
+    frame_bits(0)
+        + 4 * frame_bits(8)
+        + frame_bits(config.imu.frame_len() as u32)
+        + frame_bits(config.switches.frame_len() as u32)
+}
+
+/// The cyclic traffic of `config`: the read window's frames ([`read_window_bits`]) and 4
+/// RPDO1 (4 B), plus the heartbeats averaged per cycle.
 pub fn cycle_load(config: &RobotConfig) -> Load {
     let b = &config.bus;
-    let cyclic = [
-        (1, frame_bits(0)),
-        (4, frame_bits(4)),
-        (4, frame_bits(8)),
-        (1, frame_bits(config.imu.frame_len() as u32)),
-        (1, frame_bits(config.switches.frame_len() as u32)),
-    ];
-    let frames: u32 = cyclic.iter().map(|(n, _)| n).sum();
-    let bits: u32 = cyclic.iter().map(|(n, b)| n * b).sum();
+    let bits = read_window_bits(config) + 4 * frame_bits(4);
     let heartbeat = 4.0 * f64::from(frame_bits(1)) * f64::from(b.period_us)
         / (1000.0 * f64::from(b.heartbeat_ms));
     let cycle_bits = f64::from(b.bitrate) * f64::from(b.period_us) * 1e-6;
     Load {
-        frames,
+        frames: 11,
         bits,
         fraction: (f64::from(bits) + heartbeat) / cycle_bits,
     }

@@ -59,7 +59,7 @@ impl Default for BusConfig {
         Self {
             bitrate: 1_000_000,
             period_us: 2000,
-            read_after_sync_us: 500,
+            read_after_sync_us: 1000,
             max_late_us: 500,
             sdo_timeout_ms: 50,
             heartbeat_ms: 50,
@@ -369,6 +369,16 @@ impl RobotConfig {
                 b.bitrate
             )
         })?;
+        let window = crate::bus_load::read_window_bits(self);
+        let window_us = f64::from(window) * 1e6 / f64::from(b.bitrate);
+        check(window_us <= f64::from(b.read_after_sync_us), || {
+            format!(
+                "bus.read_after_sync_us {} µs is shorter than the {window_us:.0} µs the SYNC and \
+                 the sensor frames take at {} bit/s ({window} bits, worst-case stuffing): they \
+                 would be read before they arrive",
+                b.read_after_sync_us, b.bitrate
+            )
+        })?;
         Ok(())
     }
 }
@@ -417,6 +427,9 @@ mod tests {
         let e = with(&|c| c.bus.bitrate = 125_000);
         assert!(e.contains("do not fit"), "{e}");
         assert!(with(&|c| c.bus.startup_timeout_ms = 0).contains("startup_timeout_ms"));
+        // SYNC, 4 TPDOs, IMU and switches: 795 bits, 795 µs at 1 Mbit/s.
+        let e = with(&|c| c.bus.read_after_sync_us = 700);
+        assert!(e.contains("shorter than the 795 µs"), "{e}");
         let e = with(&|c| {
             c.switches.left.byte = c.switches.right.byte;
             c.switches.left.mask = c.switches.right.mask;
