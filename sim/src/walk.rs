@@ -385,18 +385,18 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
             shown(&placement)
         ))
     } else {
-        // The plugin's "auto" (or unset) robot is the preset of the model's mass.
-        let plugin_robot = match robot.as_str() {
-            "" | "auto" => Robot::from_mass(sensor_map::robot_mass(model)),
-            name => name.parse().ok(),
+        // The plugin's "auto" (or unset) robot is the preset of the robot's mass.
+        let auto = matches!(robot.as_str(), "" | "auto");
+        let plugin_robot = if auto {
+            Robot::from_mass(sensor_map::robot_mass(model))
+        } else {
+            robot.parse().ok()
         };
         options
             .robot
             .filter(|r| plugin_robot != Some(*r))
             .map(|r| match plugin_robot {
-                Some(p) if robot.is_empty() || robot == "auto" => {
-                    format!("--robot {r} but the plugin's robot is auto, here {p}")
-                }
+                Some(p) if auto => format!("--robot {r} but the plugin's robot is auto, here {p}"),
                 _ => format!("--robot {r} but the plugin's robot is {}", shown(&robot)),
             })
     };
