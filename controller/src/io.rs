@@ -30,7 +30,8 @@ pub enum Status {
     Walking,
     /// A fall was detected; the controller damps the joints.
     Fault,
-    /// Stopped on request: zero torque.
+    /// Zero torque: set by a host that cannot run the controller (the MuJoCo plugin while the
+    /// model's timestep does not divide the control period).
     Stopped,
 }
 

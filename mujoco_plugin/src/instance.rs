@@ -9,7 +9,7 @@
 //! `mj_forward` before `mj_step` (as `slipwalk walk` does), one physics step later in a plain
 //! `mj_step` loop (a 0.5 ms actuation latency).
 
-use slipwalk::{Actuation, Controller};
+use slipwalk::{Actuation, Controller, Status};
 
 use crate::binding::Binding;
 use crate::measurement::CONTACT_THRESHOLD_WEIGHTS;
@@ -32,6 +32,20 @@ pub struct Instance {
     /// The controller steps at the first `sense` with `time >= next_tick − timestep / 2`.
     next_tick: f64,
     last: Actuation,
+    /// Stopped because `opt.timestep` no longer divides the control period.
+    halted: bool,
+}
+
+/// What a [`Instance::sense`] did that the host should hear of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Notice {
+    /// The clock went back from this tick's time (s); the controller started over.
+    Rewound(f64),
+    /// `opt.timestep` (s) was changed to one that does not divide the control period: the
+    /// instance stops (zero torque, status stopped).
+    TimestepRefused(f64),
+    /// `opt.timestep` (s) divides the control period again: the controller starts over.
+    TimestepRestored(f64),
 }
 
 impl Instance {
@@ -44,6 +58,7 @@ impl Instance {
             noise: None,
             next_tick: f64::NEG_INFINITY,
             last: Actuation::default(),
+            halted: false,
             binding,
         };
         instance.reset();
@@ -70,6 +85,10 @@ impl Instance {
     /// back before the last tick (`mj_setState`, a hand-made episode reset) resets the
     /// controller first, as `mj_resetData` does, and returns the last tick's time: its state
     /// is from a future the data no longer has, and holding its torque froze the robot.
+    /// `init` refuses a timestep that does not divide the control period; one set later (a
+    /// viewer's physics panel) stops the instance until the timestep divides it again, and
+    /// then the controller starts over (a controller ticking every 3 or 4 ms on its 2 ms
+    /// estimator falls).
     ///
     /// # Safety
     /// `m`, `d` are the model and data this instance was made for.
@@ -77,16 +96,33 @@ impl Instance {
         &mut self,
         m: &mujoco_rs::mujoco_c::mjModel,
         d: &mujoco_rs::mujoco_c::mjData,
-    ) -> Option<f64> {
-        let half_step = 0.5 * m.opt.timestep;
-        let last_tick = self.next_tick - CONTROL_PERIOD;
-        let rewound = (d.time + half_step < last_tick).then_some(last_tick);
-        if rewound.is_some() {
+    ) -> Option<Notice> {
+        let timestep = m.opt.timestep;
+        let divides = slipwalk::io::steps_per_period(timestep).is_some();
+        if !divides {
+            let first = !self.halted;
+            self.halted = true;
+            self.last = Actuation {
+                status: Status::Stopped,
+                ..Actuation::default()
+            };
+            return first.then_some(Notice::TimestepRefused(timestep));
+        }
+        let mut notice = None;
+        if self.halted {
+            self.halted = false;
             self.reset();
+            notice = Some(Notice::TimestepRestored(timestep));
+        }
+        let half_step = 0.5 * timestep;
+        let last_tick = self.next_tick - CONTROL_PERIOD;
+        if d.time + half_step < last_tick {
+            self.reset();
+            notice = Some(Notice::Rewound(last_tick));
         }
         // SAFETY: per the contract.
         if unsafe { self.binding.disabled(m) } || d.time + half_step < self.next_tick {
-            return rewound;
+            return notice;
         }
         // SAFETY: per the contract.
         let mut reading = unsafe { self.binding.read(d) };
@@ -95,10 +131,10 @@ impl Instance {
         }
         self.last = self.controller.step(&reading.sensors(self.threshold));
         self.next_tick = d.time + CONTROL_PERIOD;
-        rewound
+        notice
     }
 
-    /// In `mj_fwdActuation`: write the held torques (zero while disabled).
+    /// In `mj_fwdActuation`: write the held torques (zero while disabled or stopped).
     ///
     /// # Safety
     /// `m`, `d` are the model and data this instance was made for.
@@ -109,7 +145,7 @@ impl Instance {
     ) {
         // SAFETY: per the contract.
         unsafe {
-            let torque = if self.binding.disabled(m) {
+            let torque = if self.halted || self.binding.disabled(m) {
                 [0.0; 4]
             } else {
                 self.last.torque

@@ -21,6 +21,9 @@
 //!   its `init` made it) and `copy` overwrites it with a clone of the source's: controller
 //!   (estimator, gait phase, spring, QP state), schedule, held torque and noise generator. The
 //!   copy then continues exactly as the source would, and independently of it.
+//! - `opt.timestep` must divide the 2 ms control period: `init` refuses one that does not; one
+//!   set later (a viewer's physics panel) stops the instance with a warning (zero torque,
+//!   status stopped) until it divides the period again, when the controller starts over.
 //! - `opt.disableactuator`: if the group of one of its actuators is disabled the instance
 //!   neither steps nor writes (so a scene with the plugin also runs the in-process path).
 
@@ -45,7 +48,7 @@ use slipwalk::Controller;
 use slipwalk::packed::PACKED_LEN;
 
 use binding::Binding;
-use instance::Instance;
+use instance::{Instance, Notice};
 use walker_config::{ConfigValueError, KEYS, WalkerConfig};
 
 /// The plugin's name in MJCF (`<plugin plugin="slipwalk.walker">`).
@@ -219,13 +222,22 @@ unsafe extern "C" fn compute(
                 return;
             };
             if capability == mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int {
-                if let Some(from) = i.sense(&*m, &*d) {
-                    warn(&format!(
+                match i.sense(&*m, &*d) {
+                    Some(Notice::Rewound(from)) => warn(&format!(
                         "slipwalk.walker: the time went back from {from} s to {} s: the \
                          controller starts over (mj_setState does not restore it, mj_copyData \
                          does)",
                         (*d).time
-                    ));
+                    )),
+                    Some(Notice::TimestepRefused(timestep)) => warn(&format!(
+                        "slipwalk.walker: the timestep {timestep} s does not divide the 2 ms \
+                         control period: the walker stops (zero torque) until it does"
+                    )),
+                    Some(Notice::TimestepRestored(timestep)) => warn(&format!(
+                        "slipwalk.walker: the timestep {timestep} s divides the 2 ms control \
+                         period again: the controller starts over"
+                    )),
+                    None => {}
                 }
                 let adr = *(*m).plugin_stateadr.add(instance as usize) as usize;
                 // SAFETY: the instance owns PACKED_LEN values from its state address.

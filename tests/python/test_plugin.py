@@ -115,6 +115,34 @@ def test_a_rewound_clock_restarts_the_controller_instead_of_freezing_it():
     assert len(set(forces)) > 10, len(set(forces))
 
 
+def test_a_timestep_changed_after_compile_stops_the_walker_until_it_divides_again():
+    """A viewer's physics panel can set opt.timestep after compile: at 3 ms the walker stops
+    (zero torque, status stopped, one warning); back at 0.5 ms it starts over."""
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    d = start(m)
+    walk_to(m, d, 1.0)
+    plugin = m.actuator_plugin >= 0
+    status = d.plugin_state[m.plugin_stateadr[0]]
+    assert np.abs(d.actuator_force[plugin]).max() > 0.1
+    warnings = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(warnings.append)
+    try:
+        m.opt.timestep = 0.003
+        for _ in range(20):
+            mujoco.mj_step(m, d)
+        stopped = (d.plugin_state[m.plugin_stateadr[0]], d.actuator_force[plugin].copy())
+        m.opt.timestep = 0.0005
+        walk_to(m, d, d.time + 0.5)
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    assert len(warnings) == 2, warnings
+    assert "does not divide the 2 ms" in warnings[0] and "starts over" in warnings[1], warnings
+    assert stopped[0] == 3 and not stopped[1].any(), stopped
+    assert status == 1 and d.plugin_state[m.plugin_stateadr[0]] != 3
+    assert np.abs(d.actuator_force[plugin]).max() > 0.1
+
+
 def two_walkers(group_b: int) -> str:
     joints = ["hip_r", "knee_r", "hip_l", "knee_l"]
     actuators = "".join(
