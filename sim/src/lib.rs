@@ -10,6 +10,7 @@ pub mod gif_writer;
 pub mod ground_truth;
 pub mod margins;
 pub mod measurement;
+pub mod model_load;
 pub mod name_binding;
 pub mod parallel;
 pub mod physics_step;

@@ -22,6 +22,7 @@ use slipwalk::{Actuation, Config, Controller, Diagnostics, Sensors, Status};
 use crate::actuator_map::ActuatorMap;
 use crate::fall::{FallDetector, FallReason};
 use crate::ground_truth::{GroundTruth, TrueState};
+use crate::model_load;
 use crate::name_binding::{self, BindError};
 use crate::physics_step::PhysicsStep;
 use crate::plugin_actuators::{self, PluginActuators};
@@ -278,7 +279,7 @@ pub fn controller_config(setup: &WalkSetup) -> Config {
 /// groups are disabled (the instance then neither steps nor writes).
 pub fn load_model(path: &std::path::Path, driver: Driver) -> Result<MjModel, WalkError> {
     let library = plugin_library::load();
-    let mut model = MjModel::from_xml(path).map_err(|e| WalkError::Load {
+    let mut model = model_load::from_xml(path).map_err(|e| WalkError::Load {
         path: path.display().to_string(),
         message: match &library {
             Err(why) => format!("{e} ({why})"),

@@ -450,6 +450,36 @@ fn bad_scenes_are_errors() {
     }
 }
 
+/// The plugin's own error reaches the user whole: mujoco-rs keeps 99 characters of MuJoCo's
+/// message, which ended before the key.
+#[test]
+fn a_bad_plugin_config_is_reported_in_full() {
+    let walker = std::fs::read_to_string(models().join("walker.xml"))
+        .unwrap()
+        .replace("value=\"0.3\"", "value=\"fast\"");
+    let dir = temp_dir("bad-config");
+    std::fs::write(dir.join("walker.xml"), walker).unwrap();
+    let path = dir.join("scene.xml");
+    std::fs::write(
+        &path,
+        format!(
+            "<mujoco>{}<include file=\"walker.xml\"/></mujoco>",
+            robot_include()
+        ),
+    )
+    .unwrap();
+    for driver in [Driver::Plugin, Driver::InProcess] {
+        let message = walk::run(&WalkOptions {
+            driver,
+            ..WalkOptions::new(scene::resolve(path.to_str().unwrap()).unwrap())
+        })
+        .unwrap_err()
+        .to_string();
+        let line = "config key 'speed' = 'fast': not a number";
+        assert_eq!(message.matches(line).count(), 1, "{message}");
+    }
+}
+
 /// The error of a run that must be refused.
 fn limp_error(options: &WalkOptions) -> String {
     run_limp(options).0.unwrap_err().to_string()
