@@ -190,7 +190,7 @@ fn run(cli: Cli) -> Result<(), String> {
             );
             if l.fraction > BUS_BUDGET {
                 eprintln!(
-                    "slipwalk-can: WARNING: above the {:.0} % budget (DESIGN.md): SDO traffic and \
+                    "slipwalk-can: WARNING: above the {:.0} % bus-load budget: SDO traffic and \
                      retransmissions may delay the cycle's frames",
                     100.0 * BUS_BUDGET
                 );

@@ -166,7 +166,7 @@ fn course_from_shifted_starts_mostly_walks() {
 }
 
 /// Criterion 4 on noise seeds 1–16 (fixed before the unloaded-stance torque scale that made
-/// all of them walk). Not every seed walks: 238 of seeds 1–256 do (`falls --seeds 256`).
+/// all of them walk). Not every seed walks: 240 of seeds 1–256 do (`falls --seeds 256`).
 #[test]
 fn course_with_noise() {
     let fell: Vec<u64> = (1..=16)
