@@ -10,7 +10,6 @@ pub mod object {
     pub const POSITION_ACTUAL: u16 = 0x6064;
     pub const VELOCITY_ACTUAL: u16 = 0x606C;
     pub const TARGET_TORQUE: u16 = 0x6071;
-    pub const MAX_TORQUE: u16 = 0x6072;
     pub const RATED_TORQUE: u16 = 0x6076;
     /// Cyclic synchronous torque mode.
     pub const MODE_CST: i8 = 10;

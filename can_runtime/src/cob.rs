@@ -12,8 +12,6 @@ pub const EMCY: u16 = 0x080;
 pub const TPDO1: u16 = 0x180;
 /// RPDO1 base (master → drive): 0x200 + node.
 pub const RPDO1: u16 = 0x200;
-/// TPDO2 base: 0x280 + node.
-pub const TPDO2: u16 = 0x280;
 /// SDO server → client: 0x580 + node.
 pub const SDO_TX: u16 = 0x580;
 /// SDO client → server: 0x600 + node.

@@ -51,8 +51,6 @@ pub struct Master<B: Bus, C: Clock> {
     sdo: Option<(u8, Response)>,
     /// The first fault the dispatcher saw.
     pub fault: Option<StopReason>,
-    /// The last emergency seen, also when it is not (yet) acted on.
-    pub last_emergency: Option<Emergency>,
 }
 
 impl<B: Bus, C: Clock> Master<B, C> {
@@ -84,7 +82,6 @@ impl<B: Bus, C: Clock> Master<B, C> {
             switches_fresh: false,
             sdo: None,
             fault: None,
-            last_emergency: None,
         }
     }
 
@@ -192,11 +189,10 @@ impl<B: Bus, C: Clock> Master<B, C> {
                 }
             }
             cob::EMCY => {
-                if let Some(e) = Emergency::decode(node, data) {
-                    self.last_emergency = Some(e);
-                    if !e.is_reset() {
-                        self.note_fault(StopReason::Emergency(e));
-                    }
+                if let Some(e) = Emergency::decode(node, data)
+                    && !e.is_reset()
+                {
+                    self.note_fault(StopReason::Emergency(e));
                 }
             }
             cob::SDO_TX => {

@@ -6,9 +6,7 @@
 #[repr(u8)]
 pub enum NmtCommand {
     Start = 0x01,
-    Stop = 0x02,
     PreOperational = 0x80,
-    ResetNode = 0x81,
     ResetCommunication = 0x82,
 }
 

@@ -37,8 +37,6 @@ pub struct RunReport {
     pub reason: StopReason,
     pub cycles: u64,
     pub stats: CycleStats,
-    /// The cycle in which the safe state began (`None` for a finished run).
-    pub fault_cycle: Option<u64>,
 }
 
 /// The loop around a controller.
@@ -181,7 +179,6 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             }
         }
         let cycles = self.cycle;
-        let fault_cycle = reason.is_fault().then_some(cycles);
         let (deadline, period) = (self.schedule.deadline(cycles), self.schedule.period);
         self.safe_state(deadline, period);
         if reason.is_fault() {
@@ -194,7 +191,6 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             reason,
             cycles,
             stats: self.stats.clone(),
-            fault_cycle,
         }
     }
 

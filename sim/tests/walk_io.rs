@@ -48,7 +48,6 @@ impl Walker for Limp {
     fn step(&mut self, _: &Sensors) -> Actuation {
         Actuation::default()
     }
-    fn reset(&mut self) {}
 }
 
 /// Joint-space PD to the stand keyframe (a fixture for I/O tests; it does not balance).
@@ -66,7 +65,6 @@ impl Walker for HoldStand {
         a.status = Status::Standing;
         a
     }
-    fn reset(&mut self) {}
 }
 
 /// A run of [`Limp`] and the sensors it was given (the tick records hold them).

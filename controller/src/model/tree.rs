@@ -24,8 +24,6 @@ pub mod dof {
     pub const HIP_L: usize = 5;
     /// Left knee.
     pub const KNEE_L: usize = 6;
-    /// The three floating-base coordinates q_b (§3.2).
-    pub const FLOATING: [usize; 3] = [X, Z, PITCH];
     /// The four actuated joints q_j (§3.2).
     pub const ACTUATED: [usize; 4] = [HIP_R, KNEE_R, HIP_L, KNEE_L];
 }

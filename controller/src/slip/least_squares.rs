@@ -82,7 +82,6 @@ pub enum Termination {
 pub struct LmOutcome<const N: usize, const M: usize> {
     pub x: SVector<f64, N>,
     pub residual: SVector<f64, M>,
-    pub jacobian: SMatrix<f64, M, N>,
     pub iterations: usize,
     pub evaluations: usize,
     pub termination: Termination,
@@ -162,10 +161,9 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
     let (mut r, mut j) = problem.evaluate(&x)?;
     let mut evaluations = 1;
     let mut lambda = -1.0;
-    let done = |x, r, j, iterations, evaluations, termination| LmOutcome {
+    let done = |x, r, iterations, evaluations, termination| LmOutcome {
         x,
         residual: r,
-        jacobian: j,
         iterations,
         evaluations,
         termination,
@@ -175,7 +173,6 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
             return Ok(done(
                 x,
                 r,
-                j,
                 iteration,
                 evaluations,
                 Termination::ResidualSmall,
@@ -203,7 +200,6 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
             return Ok(done(
                 x,
                 r,
-                j,
                 iteration,
                 evaluations,
                 Termination::GradientSmall,
@@ -220,14 +216,7 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
             let Some(delta) = damped_step(&h, &g, &diag, lambda, free, (&x, lower, upper)) else {
                 lambda *= 2.0;
                 if lambda > LAMBDA_MAX {
-                    return Ok(done(
-                        x,
-                        r,
-                        j,
-                        iteration,
-                        evaluations,
-                        Termination::NoProgress,
-                    ));
+                    return Ok(done(x, r, iteration, evaluations, Termination::NoProgress));
                 }
                 continue;
             };
@@ -238,14 +227,7 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
                 .zip(x.iter())
                 .all(|(d, v)| d.abs() <= settings.step_tolerance * (v.abs() + 1.0));
             if small {
-                return Ok(done(
-                    x,
-                    r,
-                    j,
-                    iteration,
-                    evaluations,
-                    Termination::StepSmall,
-                ));
+                return Ok(done(x, r, iteration, evaluations, Termination::StepSmall));
             }
             let jd = j * step;
             let predicted = -(g.dot(&step) + 0.5 * jd.norm_squared());
@@ -277,7 +259,6 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
                 return Ok(done(
                     x,
                     r,
-                    j,
                     iteration + 1,
                     evaluations,
                     Termination::CostStalled,
@@ -311,14 +292,7 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
             loop {
                 lambda *= 2.0;
                 if lambda > LAMBDA_MAX {
-                    return Ok(done(
-                        x,
-                        r,
-                        j,
-                        iteration,
-                        evaluations,
-                        Termination::NoProgress,
-                    ));
+                    return Ok(done(x, r, iteration, evaluations, Termination::NoProgress));
                 }
                 let shorter = damped_step(&h, &g, &diag, lambda, free, (&x, lower, upper));
                 if shorter.is_some_and(|d| scaled(&(project(&(x + d)) - x)) <= radius) {
@@ -335,7 +309,6 @@ pub fn minimize<const N: usize, const M: usize, P: LeastSquaresProblem<N, M>>(
     Ok(done(
         x,
         r,
-        j,
         settings.max_iterations,
         evaluations,
         termination,

@@ -73,10 +73,6 @@ impl ComReference {
         f64::from(self.tick) * self.params.dt
     }
 
-    pub fn spring(&self) -> &SpringParams {
-        &self.u
-    }
-
     /// The virtual touchdown, once crossed: the predicted `X^{n+1}` and next context.
     pub fn virtual_touchdown(&self) -> Option<&StepPrediction> {
         self.virtual_touchdown.as_ref()
