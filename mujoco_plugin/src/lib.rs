@@ -35,6 +35,7 @@ mod measurement;
 mod robot_preset;
 #[path = "../../sim/src/sensor_noise.rs"]
 mod sensor_noise;
+#[path = "../../sim/src/walker_config.rs"]
 pub mod walker_config;
 
 use std::ffi::{CStr, CString, c_char, c_int, c_void};

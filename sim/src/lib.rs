@@ -33,3 +33,4 @@ pub mod walk_report;
 pub mod walk_summary;
 pub mod walk_video;
 pub mod walker;
+pub mod walker_config;

@@ -35,6 +35,7 @@ use crate::sensor_noise::{NoiseSigmas, SensorNoise};
 use crate::walk_summary::{self, Summary};
 use crate::walk_video::{Video, VideoRecorder, VideoSettings};
 use crate::walker::Walker;
+use crate::walker_config::{self, WalkerConfig};
 
 pub use slipwalk::io::CONTROL_PERIOD;
 /// The longest run (simulated s): its per-tick log, about 0.55 kB a tick, is kept in memory
@@ -324,16 +325,6 @@ fn plugin_config(model: &MjModel, key: &str) -> String {
         .to_owned()
 }
 
-/// A plugin config value: `unset` when empty, `bad` when it does not parse (the plugin itself
-/// fails the compile on such a value).
-fn parsed_or<T: std::str::FromStr>(value: &str, unset: T, bad: T) -> T {
-    if value.is_empty() {
-        unset
-    } else {
-        value.parse().unwrap_or(bad)
-    }
-}
-
 /// A plugin config value as the user wrote it, or "unset".
 fn shown(value: &str) -> String {
     if value.is_empty() {
@@ -343,26 +334,24 @@ fn shown(value: &str) -> String {
     }
 }
 
-/// The plugin runs with the scene's `<config>`: options it would have to know must agree.
+/// The plugin runs with the scene's `<config>`, read as the plugin reads it
+/// ([`WalkerConfig`]): options it would have to know must agree.
 fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), WalkError> {
-    let speed = plugin_config(model, "speed");
-    let speed_value = parsed_or(&speed, 0.3, f64::NAN);
+    let invalid = |e: walker_config::ConfigValueError| WalkError::Options(e.to_string());
+    let config = WalkerConfig::parse(|key| plugin_config(model, key)).map_err(invalid)?;
+    let mass = sensor_map::robot_mass(model);
+    let plugin = config.controller_config(mass).map_err(invalid)?;
+    let speed_value = plugin.speed;
     let noise = plugin_config(model, "noise");
-    let noise_value = match noise.as_str() {
-        "" | "off" => None,
-        v => v.parse().ok(),
-    };
     let qp = plugin_config(model, "qp");
-    let qp_value = parsed_or(&qp, QpBackend::default(), options.qp);
     let placement = plugin_config(model, "placement");
-    let placement_value = parsed_or(&placement, PlacementVelocity::default(), options.placement);
     let robot = plugin_config(model, "robot");
     let mismatch = if speed_value != options.speed {
         Some(format!(
             "--speed {} but the plugin's speed is {speed_value}",
             options.speed
         ))
-    } else if noise_value != options.noise {
+    } else if config.noise != options.noise {
         let seed = options.noise.map_or("off".into(), |s| s.to_string());
         Some(format!(
             "--noise {seed} but the plugin's noise is {}",
@@ -373,13 +362,13 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
             "--noise-scale {} but the plugin's noise has the σ's of the table",
             options.noise_scale
         ))
-    } else if qp_value != options.qp {
+    } else if plugin.backend != options.qp {
         Some(format!(
             "--qp {} but the plugin's qp is {}",
             options.qp,
             shown(&qp)
         ))
-    } else if placement_value != options.placement {
+    } else if config.placement != options.placement {
         Some(format!(
             "--placement {} but the plugin's placement is {}",
             options.placement,
@@ -387,12 +376,8 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
         ))
     } else {
         // The plugin's "auto" (or unset) robot is the preset of the robot's mass.
-        let auto = matches!(robot.as_str(), "" | "auto");
-        let plugin_robot = if auto {
-            Robot::from_mass(sensor_map::robot_mass(model))
-        } else {
-            robot.parse().ok()
-        };
+        let auto = config.robot.is_none();
+        let plugin_robot = config.robot.or_else(|| Robot::from_mass(mass));
         options
             .robot
             .filter(|r| plugin_robot != Some(*r))

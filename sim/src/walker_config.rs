@@ -1,6 +1,8 @@
 //! The `<config key=.. value=..>` of a `slipwalk.walker` instance: every key, its default and
 //! its validation. Values arrive as strings (MuJoCo's `mj_getPluginConfig`); an empty or absent
-//! value takes the default. Errors name the key and the value.
+//! value takes the default. Errors name the key and the value. One source for the plugin, which
+//! runs by it (`mujoco_plugin` includes this file), and for `slipwalk walk`, which checks its
+//! options against what the scene's plugin runs.
 
 use std::fmt;
 
