@@ -50,10 +50,8 @@ use slipwalk::packed::PACKED_LEN;
 
 use binding::Binding;
 use instance::{Instance, Notice};
+pub use walker_config::PLUGIN_NAME;
 use walker_config::{ConfigValueError, KEYS, WalkerConfig};
-
-/// The plugin's name in MJCF (`<plugin plugin="slipwalk.walker">`).
-pub const PLUGIN_NAME: &CStr = c"slipwalk.walker";
 
 fn warn(message: &str) {
     let text = CString::new(message.replace('\0', " ")).unwrap_or_default();

@@ -8,12 +8,12 @@ use std::os::unix::ffi::OsStrExt;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use crate::walker_config::PLUGIN_NAME;
+
 /// Overrides where the library is looked for.
 pub const ENV: &str = "SLIPWALK_MUJOCO_PLUGIN";
 /// The file name cargo gives the cdylib.
 pub const FILE: &str = "libslipwalk_mujoco.so";
-/// The plugin the library registers.
-pub const PLUGIN: &str = "slipwalk.walker";
 
 /// The library's path, if it exists.
 pub fn path() -> Result<PathBuf, String> {
@@ -48,7 +48,7 @@ pub fn load() -> Result<(), String> {
     LOADED.get_or_init(|| open(&path()?)).clone()
 }
 
-/// `dlopen`s `path`, as `mj_loadPluginLibrary` does, and checks that [`PLUGIN`] is
+/// `dlopen`s `path`, as `mj_loadPluginLibrary` does, and checks that [`PLUGIN_NAME`] is
 /// registered then: MuJoCo's own loader ends the process on a file it cannot load.
 pub fn open(path: &Path) -> Result<(), String> {
     let name = CString::new(path.as_os_str().as_bytes())
@@ -68,14 +68,14 @@ pub fn open(path: &Path) -> Result<(), String> {
         };
         return Err(format!("cannot load {}: {why}", path.display()));
     }
-    let plugin = CString::new(PLUGIN).expect("no NUL in the plugin's name");
     let mut slot = -1;
     // SAFETY: a NUL-terminated name and a valid slot pointer.
-    let found = unsafe { mujoco_rs::mujoco_c::mjp_getPlugin(plugin.as_ptr(), &mut slot) };
+    let found = unsafe { mujoco_rs::mujoco_c::mjp_getPlugin(PLUGIN_NAME.as_ptr(), &mut slot) };
     if found.is_null() {
         return Err(format!(
-            "{} loads but registers no {PLUGIN} plugin (is it {FILE}? set {ENV})",
-            path.display()
+            "{} loads but registers no {} plugin (is it {FILE}? set {ENV})",
+            path.display(),
+            PLUGIN_NAME.to_string_lossy()
         ));
     }
     Ok(())

@@ -4,6 +4,7 @@
 //! runs by it (`mujoco_plugin` includes this file), and for `slipwalk walk`, which checks its
 //! options against what the scene's plugin runs.
 
+use std::ffi::CStr;
 use std::fmt;
 
 use slipwalk::Config;
@@ -11,6 +12,9 @@ use slipwalk::hqp::QpBackend;
 use slipwalk::placement_velocity::PlacementVelocity;
 
 use crate::robot_preset::Robot;
+
+/// The plugin's name in MJCF (`<plugin plugin="slipwalk.walker">`).
+pub const PLUGIN_NAME: &CStr = c"slipwalk.walker";
 
 /// Every config key, in the order MuJoCo is told about them.
 pub const KEYS: [&str; 23] = [
