@@ -38,11 +38,11 @@ mod sensor_noise;
 #[path = "../../sim/src/walker_config.rs"]
 pub mod walker_config;
 
-use std::ffi::{CStr, CString, c_char, c_int, c_void};
+use std::ffi::{CString, c_char, c_int, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use mujoco_rs::mujoco_c::{
-    mj_getPluginConfig, mjData, mjModel, mjp_defaultPlugin, mjp_registerPlugin, mjpPlugin, mjtNum,
+    mjData, mjModel, mjp_defaultPlugin, mjp_registerPlugin, mjpPlugin, mjtNum,
     mjtPluginCapabilityBit, mjtStage, mju_warning,
 };
 use slipwalk::Controller;
@@ -51,7 +51,7 @@ use slipwalk::packed::PACKED_LEN;
 use binding::Binding;
 use instance::{Instance, Notice};
 pub use walker_config::PLUGIN_NAME;
-use walker_config::{ConfigValueError, KEYS, WalkerConfig};
+use walker_config::{ConfigValueError, KEYS, WalkerConfig, config_value};
 
 fn warn(message: &str) {
     let text = CString::new(message.replace('\0', " ")).unwrap_or_default();
@@ -79,27 +79,15 @@ unsafe fn instance_mut<'a>(d: *mut mjData, instance: c_int) -> Option<&'a mut In
     }
 }
 
-fn config_value(m: *const mjModel, instance: c_int, key: &str) -> String {
-    let Ok(k) = CString::new(key) else {
-        return String::new();
-    };
-    // SAFETY: m is a compiled model; the result is NULL or a NUL-terminated string.
-    let v = unsafe { mj_getPluginConfig(m, instance, k.as_ptr()) };
-    if v.is_null() {
-        String::new()
-    } else {
-        // SAFETY: as above.
-        unsafe { CStr::from_ptr(v) }.to_string_lossy().into_owned()
-    }
-}
-
 /// Build the instance: config, binding, controller.
 ///
 /// # Safety
 /// `m` is a compiled model with plugin instance `instance`.
 unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, String> {
     let text = |e: ConfigValueError| e.to_string();
-    let config = WalkerConfig::parse(|key| config_value(m, instance, key)).map_err(text)?;
+    // SAFETY: per the contract.
+    let config =
+        WalkerConfig::parse(|key| unsafe { config_value(m, instance, key) }).map_err(text)?;
     // SAFETY: per the contract.
     let timestep = unsafe { (*m).opt.timestep };
     if slipwalk::io::steps_per_period(timestep).is_none() {

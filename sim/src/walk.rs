@@ -310,17 +310,8 @@ pub fn load_model(path: &std::path::Path, driver: Driver) -> Result<MjModel, Wal
 
 /// The value of `key` in the config of the model's first plugin instance ("" if unset).
 fn plugin_config(model: &MjModel, key: &str) -> String {
-    let Ok(k) = std::ffi::CString::new(key) else {
-        return String::new();
-    };
-    // SAFETY: a compiled model; the result is NULL or a NUL-terminated string.
-    let v = unsafe { mujoco_rs::mujoco_c::mj_getPluginConfig(model.ffi(), 0, k.as_ptr()) };
-    if v.is_null() {
-        return String::new();
-    }
-    // SAFETY: as above.
-    unsafe { std::ffi::CStr::from_ptr(v) }
-        .to_string_lossy()
+    // SAFETY: a compiled model with instance 0 (`load_model` refuses a plugin run without one).
+    unsafe { walker_config::config_value(model.ffi(), 0, key) }
         .trim()
         .to_owned()
 }

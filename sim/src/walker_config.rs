@@ -4,8 +4,10 @@
 //! runs by it (`mujoco_plugin` includes this file), and for `slipwalk walk`, which checks its
 //! options against what the scene's plugin runs.
 
-use std::ffi::CStr;
+use std::ffi::{CStr, CString, c_int};
 use std::fmt;
+
+use mujoco_rs::mujoco_c::{mj_getPluginConfig, mjModel};
 
 use slipwalk::Config;
 use slipwalk::hqp::QpBackend;
@@ -15,6 +17,25 @@ use crate::robot_preset::Robot;
 
 /// The plugin's name in MJCF (`<plugin plugin="slipwalk.walker">`).
 pub const PLUGIN_NAME: &CStr = c"slipwalk.walker";
+
+/// The value of `key` in the `<config>` of plugin instance `instance` ("" if unset): what
+/// [`WalkerConfig::parse`] reads.
+///
+/// # Safety
+/// `m` is a compiled model with that plugin instance.
+pub unsafe fn config_value(m: *const mjModel, instance: c_int, key: &str) -> String {
+    let Ok(k) = CString::new(key) else {
+        return String::new();
+    };
+    // SAFETY: per the contract; the result is NULL or a NUL-terminated string.
+    let v = unsafe { mj_getPluginConfig(m, instance, k.as_ptr()) };
+    if v.is_null() {
+        String::new()
+    } else {
+        // SAFETY: as above.
+        unsafe { CStr::from_ptr(v) }.to_string_lossy().into_owned()
+    }
+}
 
 /// Every config key, in the order MuJoCo is told about them.
 pub const KEYS: [&str; 23] = [
