@@ -332,15 +332,14 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
     let config = WalkerConfig::parse(|key| plugin_config(model, key)).map_err(invalid)?;
     let mass = sensor_map::robot_mass(model);
     let plugin = config.controller_config(mass).map_err(invalid)?;
-    let speed_value = plugin.speed;
     let noise = plugin_config(model, "noise");
     let qp = plugin_config(model, "qp");
     let placement = plugin_config(model, "placement");
     let robot = plugin_config(model, "robot");
-    let mismatch = if speed_value != options.speed {
+    let mismatch = if plugin.speed != options.speed {
         Some(format!(
-            "--speed {} but the plugin's speed is {speed_value}",
-            options.speed
+            "--speed {} but the plugin's speed is {}",
+            options.speed, plugin.speed
         ))
     } else if config.noise != options.noise {
         let seed = options.noise.map_or("off".into(), |s| s.to_string());
