@@ -3,7 +3,7 @@
 
 use crate::estimator::EstimatorParams;
 use crate::gait::GaitParams;
-use crate::hqp::QpBackend;
+use crate::hqp::{HqpSettings, QpBackend};
 use crate::params::{FootPlacementGains, RobotParams, SlipParams, TaskGains};
 use crate::placement_velocity::PlacementVelocity;
 use std::fmt;
@@ -24,6 +24,8 @@ pub struct Config {
     pub speed: f64,
     /// QP backend of the whole-body controller.
     pub backend: QpBackend,
+    /// Tolerances and the active-set iteration limit of the whole-body controller's QPs.
+    pub hqp: HqpSettings,
     /// Lowest-priority torque smoothing ‖τ_{k+1} − τ_k‖² (§4.2, for the real robot).
     pub torque_smoothing: bool,
     /// Joint damping of the safe mode after a fall, N·m·s/rad.
@@ -113,6 +115,7 @@ impl Config {
             gait: GaitParams::default(),
             speed: 0.3,
             backend: QpBackend::default(),
+            hqp: HqpSettings::default(),
             torque_smoothing: false,
             fault_damping: 1.0,
             unloaded_stance_torque_scale: 0.5,
@@ -234,6 +237,10 @@ impl Config {
                 field: "gait.recovery",
                 message,
             })?;
+        self.hqp.validate().map_err(|message| ConfigError {
+            field: "hqp",
+            message,
+        })?;
         check(
             "fault_damping",
             self.fault_damping.is_finite() && self.fault_damping >= 0.0,
@@ -298,7 +305,7 @@ mod tests {
     #[test]
     fn bad_values_name_their_field() {
         type Spoil = fn(&mut Config);
-        let cases: [(Spoil, &str); 11] = [
+        let cases: [(Spoil, &str); 13] = [
             (|c| c.speed = f64::NAN, "speed"),
             (|c| c.gait.contact_debounce = 0, "gait"),
             (|c| c.gait.min_swing_fraction = f64::NAN, "gait"),
@@ -308,6 +315,8 @@ mod tests {
             (|c| c.speed = 5.0, "speed"),
             (|c| c.slip.com_height = 0.6, "slip.com_height"),
             (|c| c.fault_damping = -1.0, "fault_damping"),
+            (|c| c.hqp.rank_tol = f64::NAN, "hqp"),
+            (|c| c.hqp.active_set.max_iterations = 0, "hqp"),
             (
                 |c| c.unloaded_stance_torque_scale = 1.5,
                 "unloaded_stance_torque_scale",

@@ -39,6 +39,11 @@ pub struct Diagnostics {
     pub tick_us: f64,
     /// Wall time of the whole-body QP, µs.
     pub hqp_us: f64,
+    /// The whole-body QP's levels that failed this tick, as bits (bit i: the i-th of contact,
+    /// CoM height, posture, swing foot, CoM x, torque smoothing); 0 normally. A failed level
+    /// keeps the solution of the levels above it, so its task goes untracked for the tick;
+    /// the status stays as it was.
+    pub hqp_failed_levels: u32,
 }
 
 /// The controller's output of one tick.
@@ -81,6 +86,7 @@ impl Controller {
         wbc_params.gains = config.gains;
         wbc_params.backend = config.backend;
         wbc_params.torque_smoothing = config.torque_smoothing;
+        wbc_params.hqp = config.hqp;
         let wbc = Wbc::new(wbc_params).map_err(|e| ConfigError {
             field: "gains",
             message: e.to_string(),
@@ -176,6 +182,7 @@ impl Controller {
                             cmd.com.velocity.y,
                         ];
                         d.contact_force = result.force;
+                        d.hqp_failed_levels = result.failed_levels;
                         if let Some((_, target)) = cmd.swing {
                             d.foot_target = [target.position.x, target.position.y];
                         }

@@ -8,7 +8,8 @@
 //! [x, z, v_x, v_z]; 16–19 CoM reference; 20–21 swing-foot target [x, z]; 22 spring length;
 //! 23 tick µs; 24 HQP µs; 25 touchdown on this tick (0 / 1); 26–28 its `X^n`; 29–31 its
 //! `X_d^{n+1}`; 32 its solve status (0 converged, 1 iteration limit, 2 infeasible); 33 its solve
-//! µs; 34–37 the WBC's contact forces [F_rx, F_rz, F_lx, F_lz].
+//! µs; 34–37 the WBC's contact forces [F_rx, F_rz, F_lx, F_lz]; 38 the WBC's failed QP levels
+//! (bits, [`Diagnostics::hqp_failed_levels`]; 0 normally).
 
 use crate::controller::{Actuation, Diagnostics};
 use crate::gait::TouchdownReport;
@@ -17,7 +18,7 @@ use crate::model::Foot;
 use crate::slip::SolveStatus;
 
 /// Number of values of a packed [`Actuation`].
-pub const PACKED_LEN: usize = 38;
+pub const PACKED_LEN: usize = 39;
 
 const STATUSES: [Status; 4] = [
     Status::Standing,
@@ -69,6 +70,7 @@ impl Actuation {
             p[33] = t.solve_us;
         }
         p[34..38].copy_from_slice(&d.contact_force);
+        p[38] = f64::from(d.hqp_failed_levels);
         p
     }
 
@@ -96,8 +98,10 @@ impl Actuation {
             }
             _ => return None,
         };
-        let step = (p[5] >= 0.0 && p[5].fract() == 0.0 && p[5] <= f64::from(u32::MAX))
-            .then_some(p[5] as u32)?;
+        let count =
+            |v: f64| (v >= 0.0 && v.fract() == 0.0 && v <= f64::from(u32::MAX)).then_some(v as u32);
+        let step = count(p[5])?;
+        let hqp_failed_levels = count(p[38])?;
         Some(Actuation {
             torque: part(1),
             status: decode(&STATUSES, p[0])?,
@@ -114,6 +118,7 @@ impl Actuation {
                 touchdown,
                 tick_us: p[23],
                 hqp_us: p[24],
+                hqp_failed_levels,
             },
         })
     }
@@ -146,6 +151,7 @@ mod tests {
                 }),
                 tick_us: 150.0,
                 hqp_us: 11.0,
+                hqp_failed_levels: 0b10100,
             },
         }
     }
@@ -174,6 +180,8 @@ mod tests {
             (6, 2.0),
             (25, 0.5),
             (32, 3.0),
+            (38, -1.0),
+            (38, 1.5),
         ] {
             let mut q = p;
             q[index] = bad;

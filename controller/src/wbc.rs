@@ -76,6 +76,7 @@ pub struct WbcParams {
     /// Adds the lowest-priority ‖τ_{k+1} − τ_k‖² level (§4.2).
     pub torque_smoothing: bool,
     pub backend: QpBackend,
+    pub hqp: HqpSettings,
 }
 
 impl WbcParams {
@@ -88,6 +89,7 @@ impl WbcParams {
             foot_radius: robot.foot_radius,
             torque_smoothing: false,
             backend: QpBackend::default(),
+            hqp: HqpSettings::default(),
         }
     }
 }
@@ -104,6 +106,10 @@ pub struct WbcOutput {
     /// The task accelerations P̈* asked of CoM and swing foot (after the CoM limit).
     pub com_accel: Vector2<f64>,
     pub swing_accel: Vector2<f64>,
+    /// The levels whose QP failed this tick ([`crate::hqp::HqpSolution::failed_levels`]; bit 0
+    /// is the contact level, the one below the closed-form dynamics): each kept the solution
+    /// of the levels above it, so its task went untracked for the tick.
+    pub failed_levels: u32,
 }
 
 /// Why a tick failed.
@@ -177,7 +183,7 @@ impl Wbc {
         } else {
             None
         };
-        let solver = HqpSolver::new(&problem, params.backend, HqpSettings::default());
+        let solver = HqpSolver::new(&problem, params.backend, params.hqp);
         let mut wbc = Self {
             params,
             problem,
@@ -198,6 +204,7 @@ impl Wbc {
                 force: [0.0; 4],
                 com_accel: Vector2::zeros(),
                 swing_accel: Vector2::zeros(),
+                failed_levels: 0,
             },
         };
         wbc.write_constant_rows();
@@ -270,11 +277,12 @@ impl Wbc {
                 b[k] = self.output.torque[k];
             }
         }
-        let x = &self
+        let solution = self
             .solver
             .solve_with_top(&self.problem, &self.x1, &self.z1)
-            .map_err(WbcError::Hqp)?
-            .x;
+            .map_err(WbcError::Hqp)?;
+        self.output.failed_levels = solution.failed_levels();
+        let x = &solution.x;
         for (k, j) in dof::ACTUATED.into_iter().enumerate() {
             self.output.torque[k] = x[TAU + j];
         }

@@ -6,7 +6,7 @@ mod common;
 use common::{Rng, random_stack, wbc_like};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
-use slipwalk::hqp::{HqpProblem, HqpSettings, HqpSolver, QpBackend};
+use slipwalk::hqp::{HqpProblem, HqpSettings, HqpSolver, QpBackend, QpError};
 
 fn residual(p: &HqpProblem, priority: u32, x: &DVector<f64>) -> f64 {
     p.tasks()
@@ -304,6 +304,34 @@ fn rank_deficiency_and_exhausted_null_space_are_flagged() {
         assert!(l[3].null_space_exhausted && l[3].null_dim_in == 0);
         assert!((l[3].residual - residual(&p, 3, &sol.x)).abs() < 1e-12);
     }
+}
+
+/// A level whose QP fails (here: two bounds to activate, one active-set iteration allowed)
+/// keeps the solution of the levels above, and is flagged.
+#[test]
+fn a_failed_level_keeps_the_solution_above_and_is_flagged() {
+    let mut p = HqpProblem::new(3, 2);
+    let first = p.add_task("first", 0, 1).unwrap();
+    let second = p.add_task("second", 1, 2).unwrap();
+    p.task_mut(first).a_mut().copy_from_slice(&[1.0, 0.0, 0.0]);
+    p.task_mut(first).b_mut()[0] = 2.0;
+    *p.task_mut(second).a_mut() = DMatrix::from_row_slice(2, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+    *p.task_mut(second).b_mut() = DVector::from_vec(vec![5.0, 5.0]);
+    {
+        let (c, d) = p.inequalities_mut();
+        *c = DMatrix::from_row_slice(2, 3, &[0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
+        *d = DVector::from_vec(vec![1.0, 1.0]);
+    }
+    let solved = solver(&p, QpBackend::ActiveSet).solve(&p).unwrap().clone();
+    assert_eq!(solved.failed_levels(), 0);
+    assert!((solved.x - DVector::from_vec(vec![2.0, 1.0, 1.0])).norm() < 1e-9);
+    let mut settings = HqpSettings::default();
+    settings.active_set.max_iterations = 1;
+    let mut limited = HqpSolver::new(&p, QpBackend::ActiveSet, settings);
+    let sol = limited.solve(&p).unwrap();
+    assert_eq!(sol.failed_levels(), 0b10, "{:?}", sol.levels);
+    assert_eq!(sol.levels[1].failed, Some(QpError::MaxIterations(1)));
+    assert!((&sol.x - DVector::from_vec(vec![2.0, 0.0, 0.0])).norm() < 1e-9);
 }
 
 /// Warm start: the same problem again needs no active-set change, a slightly perturbed one at

@@ -69,7 +69,7 @@ fn type_element(slot: Slot, unit: Option<&str>, parameters: &Parameters) -> Stri
         Slot::RealInput(_) => format!("<Real{unit} start=\"0.0\"/>"),
         Slot::BooleanInput(_) => "<Boolean start=\"false\"/>".into(),
         Slot::RealOutput(_) => format!("<Real{unit}/>"),
-        Slot::Status => "<Integer/>".into(),
+        Slot::IntegerOutput(_) => "<Integer/>".into(),
     }
 }
 

@@ -293,8 +293,10 @@ impl Slave {
     }
 
     pub fn get_integer(&self, vr: u32) -> Result<i32, FmuError> {
-        variable(vr, Kind::Integer)?;
-        Ok(self.record.outputs.status)
+        match variable(vr, Kind::Integer)?.slot {
+            Slot::IntegerOutput(i) => Ok(self.record.outputs.integer[i]),
+            _ => unreachable!("variable() checked the kind"),
+        }
     }
 
     pub fn get_boolean(&self, vr: u32) -> Result<bool, FmuError> {
@@ -314,7 +316,7 @@ impl Slave {
                     || (i == SPEED && state == State::StepComplete)
             }
             Slot::RealInput(_) | Slot::BooleanInput(_) => true,
-            Slot::RealOutput(_) | Slot::Status => false,
+            Slot::RealOutput(_) | Slot::IntegerOutput(_) => false,
         };
         if ok {
             Ok(())

@@ -8,7 +8,7 @@ use slipwalk::Sensors;
 use crate::model_description::guid;
 use crate::slave::{FmuError, Record, SavedState, Tuning};
 use crate::state_machine::State;
-use crate::variables::{N_PARAMETERS, N_REAL_INPUTS, N_REAL_OUTPUTS};
+use crate::variables::{N_INTEGER_OUTPUTS, N_PARAMETERS, N_REAL_INPUTS, N_REAL_OUTPUTS};
 
 const MAGIC: &[u8; 8] = b"SLIPFMU2";
 
@@ -54,7 +54,9 @@ pub fn to_bytes(saved: &SavedState) -> Vec<u8> {
         w.f64(*v);
     }
     w.u8(r.inputs.contact[0] as u8 | (r.inputs.contact[1] as u8) << 1);
-    w.u64(r.outputs.status as u32 as u64);
+    for v in r.outputs.integer {
+        w.u64(v as u32 as u64);
+    }
     w.f64(r.start_time);
     w.f64(r.stop_time.unwrap_or(0.0));
     w.f64(r.time);
@@ -146,7 +148,10 @@ pub fn from_bytes(bytes: &[u8]) -> Result<SavedState, FmuError> {
     let inputs = r.array::<N_REAL_INPUTS>()?;
     let outputs = r.array::<N_REAL_OUTPUTS>()?;
     let contact = r.flags()?;
-    let status = r.u64()? as u32 as i32;
+    let mut integer = [0; N_INTEGER_OUTPUTS];
+    for v in &mut integer {
+        *v = r.u64()? as u32 as i32;
+    }
     let start_time = r.f64()?;
     let stop_time = r.f64()?;
     let time = r.f64()?;
@@ -186,7 +191,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<SavedState, FmuError> {
         },
         outputs: crate::variables::Outputs {
             real: outputs,
-            status,
+            integer,
         },
         start_time,
         stop_time: has_stop.then_some(stop_time),

@@ -15,8 +15,8 @@ pub enum Slot {
     BooleanInput(usize),
     /// A Real output: index into [`Outputs::real`].
     RealOutput(usize),
-    /// The Integer output `status`.
-    Status,
+    /// An Integer output: index into [`Outputs::integer`].
+    IntegerOutput(usize),
 }
 
 /// The FMI base type of a slot.
@@ -32,7 +32,7 @@ impl Slot {
         match self {
             Slot::Parameter(_) | Slot::RealInput(_) | Slot::RealOutput(_) => Kind::Real,
             Slot::BooleanInput(_) => Kind::Boolean,
-            Slot::Status => Kind::Integer,
+            Slot::IntegerOutput(_) => Kind::Integer,
         }
     }
 
@@ -41,7 +41,7 @@ impl Slot {
         match self {
             Slot::Parameter(_) => "parameter",
             Slot::RealInput(_) | Slot::BooleanInput(_) => "input",
-            Slot::RealOutput(_) | Slot::Status => "output",
+            Slot::RealOutput(_) | Slot::IntegerOutput(_) => "output",
         }
     }
 
@@ -53,7 +53,7 @@ impl Slot {
             Slot::Parameter(SPEED) => "tunable",
             Slot::Parameter(_) => "fixed",
             Slot::RealInput(_) => "continuous",
-            Slot::BooleanInput(_) | Slot::RealOutput(_) | Slot::Status => "discrete",
+            Slot::BooleanInput(_) | Slot::RealOutput(_) | Slot::IntegerOutput(_) => "discrete",
         }
     }
 }
@@ -90,11 +90,14 @@ pub const N_REAL_INPUTS: usize = 12;
 pub const SPEED: usize = 0;
 /// Number of Real outputs.
 pub const N_REAL_OUTPUTS: usize = 17;
+/// Number of Integer outputs.
+pub const N_INTEGER_OUTPUTS: usize = 2;
 
 use Slot::*;
 
 /// The interface; a variable's value reference is its index here.
-pub const VARIABLES: [Variable; N_PARAMETERS + N_REAL_INPUTS + 2 + N_REAL_OUTPUTS + 1] = [
+pub const VARIABLES: [Variable;
+    N_PARAMETERS + N_REAL_INPUTS + 2 + N_REAL_OUTPUTS + N_INTEGER_OUTPUTS] = [
     var(
         "speed",
         Parameter(SPEED),
@@ -314,7 +317,7 @@ pub const VARIABLES: [Variable; N_PARAMETERS + N_REAL_INPUTS + 2 + N_REAL_OUTPUT
     ),
     var(
         "status",
-        Status,
+        IntegerOutput(0),
         None,
         "0 standing, 1 walking, 2 fault, 3 stopped",
     ),
@@ -342,6 +345,13 @@ pub const VARIABLES: [Variable; N_PARAMETERS + N_REAL_INPUTS + 2 + N_REAL_OUTPUT
         RealOutput(16),
         Some("N"),
         "Contact force on the robot the WBC asks of the left foot, z (0 in swing)",
+    ),
+    var(
+        "hqp_failed_levels",
+        IntegerOutput(1),
+        None,
+        "WBC QP levels that failed on the last tick and kept the levels above's solution, as \
+         bits (1 contact, 2 CoM height, 4 posture, 8 swing foot, 16 CoM x); 0 normally",
     ),
 ];
 
@@ -444,8 +454,8 @@ impl Inputs {
 pub struct Outputs {
     /// 4 torques, phase, ks1, ks2, b1, b2, CoM x, z, vx, vz, contact forces r x, z, l x, z.
     pub real: [f64; N_REAL_OUTPUTS],
-    /// [`status_code`] of the core's status.
-    pub status: i32,
+    /// [`status_code`] of the core's status, and the WBC's failed levels.
+    pub integer: [i32; N_INTEGER_OUTPUTS],
 }
 
 /// The Integer value of a status (the `status` variable's description).
@@ -470,7 +480,7 @@ impl Outputs {
             real: [
                 t0, t1, t2, t3, d.phase, k1, k2, b1, b2, x, z, vx, vz, frx, frz, flx, flz,
             ],
-            status: status_code(a.status),
+            integer: [status_code(a.status), d.hqp_failed_levels as i32],
         }
     }
 }
@@ -511,6 +521,16 @@ mod tests {
         count(
             |s| if let RealOutput(i) = s { Some(i) } else { None },
             N_REAL_OUTPUTS,
+        );
+        count(
+            |s| {
+                if let IntegerOutput(i) = s {
+                    Some(i)
+                } else {
+                    None
+                }
+            },
+            N_INTEGER_OUTPUTS,
         );
     }
 

@@ -246,6 +246,9 @@ pub struct FallsReport {
     /// Every run's id and its true CoM x at the end (the fall's, or after the duration), m.
     pub ends: Vec<(u64, f64)>,
     pub falls: Vec<Fall>,
+    /// Ticks of all runs on which a level of the whole-body QP failed (summary.json's
+    /// `hqp_failed_ticks`, summed).
+    pub hqp_failed_ticks: usize,
 }
 
 /// Walks every run of `plan` in process; `progress(done, total)` after each run.
@@ -268,20 +271,18 @@ pub fn run_falls(
             walk::run(&plan.runs.options(id, base)).map(|run| {
                 let radius = run.summary.robot.config().robot.foot_radius;
                 let end = run.ticks.last().map_or(f64::NAN, |t| t.truth.com[0]);
-                ((id, end), classify(id, &run, &terrain, radius))
+                let fall = classify(id, &run, &terrain, radius);
+                ((id, end), fall, run.summary.hqp_failed_ticks)
             })
         },
         progress,
     );
-    let (ends, falls): (Vec<_>, Vec<_>) = results
-        .into_iter()
-        .collect::<Result<Vec<_>, _>>()?
-        .into_iter()
-        .unzip();
+    let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
     Ok(FallsReport {
         plan: plan.clone(),
-        ends,
-        falls: falls.into_iter().flatten().collect(),
+        ends: results.iter().map(|r| r.0).collect(),
+        hqp_failed_ticks: results.iter().map(|r| r.2).sum(),
+        falls: results.into_iter().filter_map(|r| r.1).collect(),
     })
 }
 
@@ -310,6 +311,7 @@ impl FallsReport {
         let runs = p.runs.ids().len();
         let mut out = format!(
             "# Falls: {}, {}, {} m/s, {} s, {} placement\n\n{} of {runs} walk the {} s; {} fall.\n\n\
+             A level of the whole-body QP failed on {} ticks of all runs.\n\n\
              | where (last foothold) | falls | corner | slide | other |\n|---|---|---|---|---|\n",
             p.scene.name,
             p.runs.describe(),
@@ -318,7 +320,8 @@ impl FallsReport {
             p.placement,
             runs - self.falls.len(),
             p.duration,
-            self.falls.len()
+            self.falls.len(),
+            self.hqp_failed_ticks
         );
         for (feature, c) in self.counts() {
             let total: usize = c.iter().sum();

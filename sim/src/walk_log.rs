@@ -38,7 +38,7 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
          com_x,com_z,com_vx,com_vz,ref_x,ref_z,ref_vx,ref_vz,foot_target_x,foot_target_z,\
          spring_length,tau_hip_r,tau_knee_r,tau_hip_l,tau_knee_l,\
          imu_pitch,imu_pitch_rate,imu_ax,imu_az,contact_r,contact_l,tick_us,hqp_us,push_force,\
-         force_r_x,force_r_z,force_l_x,force_l_z,touch_r,touch_l",
+         force_r_x,force_r_z,force_l_x,force_l_z,touch_r,touch_l,hqp_failed_levels",
     );
     if ground_truth {
         out.push_str(
@@ -85,6 +85,7 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
         );
         row(&mut out, &d.contact_force);
         row(&mut out, &t.touch);
+        let _ = write!(out, ",{}", d.hqp_failed_levels);
         if ground_truth {
             let g = &t.truth;
             row(&mut out, &[g.com[0], g.com[1], g.com_vel[0], g.com_vel[1]]);

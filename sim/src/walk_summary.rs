@@ -12,6 +12,8 @@
 //! - `tick_us`: the walker's step as timed by the runner; `hqp_us`: the walker's own QP time
 //!   (ticks that report one);
 //!   `stiffness_us`: the touchdown optimizations' solve time; each {median, p99, max}.
+//! - `hqp_failed_ticks`: ticks on which a level of the walker's QP failed and kept the levels
+//!   above's solution (log.csv's `hqp_failed_levels` says which); 0 normally.
 //! - `realtime_factor`: simulated time / wall time of the loop, less the video's rendering.
 //! - `video`: with `--video`, the video's frames, size and rendering rate
 //!   ([`crate::walk_video::VideoStats`]).
@@ -57,6 +59,7 @@ pub struct Summary {
     pub tick_us: Option<Spread>,
     pub hqp_us: Option<Spread>,
     pub stiffness_us: Option<Spread>,
+    pub hqp_failed_ticks: usize,
     pub realtime_factor: f64,
     pub timestep_s: f64,
     pub physics_steps_per_tick: usize,
@@ -139,6 +142,11 @@ pub fn summarize(f: &RunFacts) -> Summary {
         tick_us: stats::spread(&tick_us),
         hqp_us: stats::spread(&hqp_us),
         stiffness_us: stats::spread(&solve_us),
+        hqp_failed_ticks: f
+            .ticks
+            .iter()
+            .filter(|t| t.diagnostics.hqp_failed_levels != 0)
+            .count(),
         realtime_factor: f.end_time / f.wall_s.max(f64::MIN_POSITIVE),
         timestep_s: f.timestep,
         physics_steps_per_tick: f.substeps,
@@ -164,6 +172,10 @@ impl Summary {
                     s.median, s.p99, s.max
                 )
             })
+        };
+        let failures = match self.hqp_failed_ticks {
+            0 => String::new(),
+            n => format!("; a level failed on {n} ticks (log.csv hqp_failed_levels)"),
         };
         let result = match (self.fall_reason, self.fall_time_s) {
             (Some(reason), Some(t)) => format!("FELL at {t:.2} s ({reason:?})"),
@@ -192,7 +204,7 @@ impl Summary {
             format!("  ks1 / ks2 mean     {} N/m", pair(self.ks_mean_npm)),
             format!("  b1 / b2 mean       {} N·s/m", pair(self.b_mean_nspm)),
             format!("  tick               {}", us(&self.tick_us)),
-            format!("  HQP                {}", us(&self.hqp_us)),
+            format!("  HQP                {}{failures}", us(&self.hqp_us)),
             format!("  Eq. 7 optimization {}", us(&self.stiffness_us)),
             format!("  realtime factor    {:.1}", self.realtime_factor),
         ]

@@ -21,16 +21,23 @@ fn the_report_lists_the_seeds_that_fall() {
         placement: PlacementVelocity::Measured,
     };
     let report = run_falls(&plan, |_, _| {}).unwrap();
-    let fell: Vec<u64> = seeds
+    let summaries: Vec<(u64, _)> = seeds
         .clone()
-        .filter(|&seed| {
+        .map(|seed| {
             let options = WalkOptions {
                 noise: Some(seed),
                 ..WalkOptions::new(course.clone())
             };
-            walk::run(&options).unwrap().summary.fell
+            (seed, walk::run(&options).unwrap().summary)
         })
         .collect();
+    let fell: Vec<u64> = summaries
+        .iter()
+        .filter(|(_, s)| s.fell)
+        .map(|(seed, _)| *seed)
+        .collect();
+    let failed: usize = summaries.iter().map(|(_, s)| s.hqp_failed_ticks).sum();
+    assert_eq!(report.hqp_failed_ticks, failed);
     let reported: Vec<u64> = report.falls.iter().map(|f| f.run).collect();
     assert_eq!(reported, fell);
     // Every run's end, a fall's where it fell.
@@ -54,6 +61,7 @@ fn the_report_lists_the_seeds_that_fall() {
         md.contains(&format!("{} of 12 walk", 12 - fell.len())),
         "{md}"
     );
+    assert!(md.contains(&format!("QP failed on {failed} ticks")), "{md}");
     for f in &report.falls {
         assert!(
             md.contains(&format!("| {} | {:.2} |", f.run, f.time)),
@@ -75,6 +83,7 @@ fn the_report_lists_the_seeds_that_fall() {
         },
         ends: Vec::new(),
         falls: Vec::new(),
+        hqp_failed_ticks: 0,
     };
     let md = scaled.markdown();
     assert!(

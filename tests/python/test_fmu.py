@@ -59,6 +59,8 @@ def test_model_description_as_fmpy_reads_it(fmu_path):
     assert all(v.unit for v in reals)
     names = {v.name: v for v in md.modelVariables}
     assert names["contact_r"].type == "Boolean" and names["status"].type == "Integer"
+    assert names["hqp_failed_levels"].type == "Integer"
+    assert names["hqp_failed_levels"].causality == "output"
 
 
 def test_simulate_fmu_steps_at_the_control_period(fmu_path):
@@ -71,6 +73,7 @@ def test_simulate_fmu_steps_at_the_control_period(fmu_path):
     assert np.all(np.isfinite(r["hip_r_torque"]))
     assert np.any(r["hip_r_torque"] != 0)
     assert set(r["status"]) <= {0, 1}
+    assert set(r["hqp_failed_levels"]) == {0}
 
 
 def slave(fmu_path, name="s"):

@@ -298,7 +298,8 @@ def test_two_robots_walk_independently():
 
 
 # slipwalk::packed's layout of the diagnostics each instance publishes in plugin_state.
-STATUS, STEP, STANCE, SPRING, COM_ESTIMATE, PACKED_LEN = 0, 5, 6, slice(8, 12), slice(12, 16), 38
+STATUS, STEP, STANCE, SPRING, COM_ESTIMATE = 0, 5, 6, slice(8, 12), slice(12, 16)
+HQP_FAILED_LEVELS, PACKED_LEN = 38, 39
 
 
 def test_diagnostics_are_published_in_plugin_state():
@@ -307,14 +308,16 @@ def test_diagnostics_are_published_in_plugin_state():
     d = start(m)
     mujoco.mj_forward(m, d)
     assert d.plugin_state[STATUS] == 0 and d.plugin_state[STEP] == 0  # standing
-    steps = []
+    steps, failed = [], []
     while d.time < 3.0:
         mujoco.mj_step(m, d)
         steps.append(d.plugin_state[STEP])
+        failed.append(d.plugin_state[HQP_FAILED_LEVELS])
     s = d.plugin_state
     assert s[STATUS] == 1, s[STATUS]  # walking
     assert steps == sorted(steps) and s[STEP] >= 8, s[STEP]
     assert s[STANCE] in (0.0, 1.0)
+    assert set(failed) == {0.0}  # no level of the whole-body QP failed
     assert np.all(s[SPRING][:2] > 100.0) and np.all(s[SPRING][2:] >= 0.0)
     # The CoM estimate (frame of the first stance foot) moved forward with the robot.
     assert s[COM_ESTIMATE][0] > 0.4 and 0.3 < s[COM_ESTIMATE][1] < 0.5

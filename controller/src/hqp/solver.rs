@@ -40,6 +40,31 @@ impl Default for HqpSettings {
     }
 }
 
+impl HqpSettings {
+    /// Tolerances finite and ≥ 0, at least one active-set iteration.
+    pub fn validate(&self) -> Result<(), String> {
+        let tolerances = [
+            ("rank_tol", self.rank_tol),
+            ("regularization", self.regularization),
+            ("feasibility_tol", self.feasibility_tol),
+            (
+                "active_set.feasibility_tol",
+                self.active_set.feasibility_tol,
+            ),
+            ("active_set.dependency_tol", self.active_set.dependency_tol),
+        ];
+        for (name, value) in tolerances {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(format!("{name} must be finite and >= 0, got {value}"));
+            }
+        }
+        if self.active_set.max_iterations == 0 {
+            return Err("active_set.max_iterations must be >= 1".into());
+        }
+        Ok(())
+    }
+}
+
 /// What one level reports.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct LevelReport {
@@ -82,6 +107,19 @@ pub struct HqpSolution {
     pub x: DVector<f64>,
     /// One report per level, highest priority first.
     pub levels: Vec<LevelReport>,
+}
+
+impl HqpSolution {
+    /// The levels whose QP failed, as bits (bit i: the i-th level, highest priority first;
+    /// levels from the 33rd on are not counted); 0 when every level solved.
+    pub fn failed_levels(&self) -> u32 {
+        self.levels
+            .iter()
+            .take(32)
+            .enumerate()
+            .filter(|(_, level)| level.failed.is_some())
+            .fold(0, |bits, (i, _)| bits | 1 << i)
+    }
 }
 
 #[derive(Debug, Clone)]
