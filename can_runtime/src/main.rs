@@ -129,6 +129,13 @@ fn run(cli: Cli) -> Result<(), String> {
                 "slipwalk-can: {} after {} cycles; lateness {:?}; work {:?}",
                 report.reason, report.cycles, report.stats.lateness, report.stats.work
             );
+            if report.hqp_failed_cycles > 0 {
+                eprintln!(
+                    "slipwalk-can: a level of the whole-body QP failed on {} cycles (CSV column \
+                     hqp_failed_levels)",
+                    report.hqp_failed_cycles
+                );
+            }
             if report.reason.is_fault() && report.reason != slipwalk_can::StopReason::Interrupted {
                 return Err(report.reason.to_string());
             }

@@ -29,6 +29,8 @@ pub struct CycleRecord {
     pub torque: [f64; 4],
     pub permille: [i16; 4],
     pub status: Status,
+    /// The whole-body QP's levels that failed this cycle, as bits (`Diagnostics`); 0 normally.
+    pub hqp_failed_levels: u32,
 }
 
 /// How a run ended.
@@ -37,6 +39,8 @@ pub struct RunReport {
     pub reason: StopReason,
     pub cycles: u64,
     pub stats: CycleStats,
+    /// Cycles on which a level of the whole-body QP failed (its task went untracked).
+    pub hqp_failed_cycles: u64,
 }
 
 /// The loop around a controller.
@@ -49,6 +53,7 @@ pub struct Runtime<B: Bus, C: Clock> {
     /// Cycles completed since [`Runtime::start_cycles`].
     cycle: u64,
     stats: CycleStats,
+    hqp_failed_cycles: u64,
 }
 
 impl<B: Bus, C: Clock> Runtime<B, C> {
@@ -61,6 +66,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             schedule: Schedule { t0: 0, period: 0 },
             cycle: 0,
             stats: CycleStats::default(),
+            hqp_failed_cycles: 0,
         }
     }
 
@@ -101,6 +107,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         self.schedule = Schedule::start(&mut self.master.clock, period);
         self.cycle = 0;
         self.stats = CycleStats::default();
+        self.hqp_failed_cycles = 0;
     }
 
     /// One cycle (module docs); `Err` is why the loop must enter the safe state. Allocates
@@ -154,7 +161,9 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             torque: out.torque,
             permille,
             status: out.status,
+            hqp_failed_levels: out.diagnostics.hqp_failed_levels,
         };
+        self.hqp_failed_cycles += u64::from(out.diagnostics.hqp_failed_levels != 0);
         if let Some(csv) = self.csv.as_mut() {
             let _ = csv.row(&self.last);
         }
@@ -191,6 +200,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             reason,
             cycles,
             stats: self.stats.clone(),
+            hqp_failed_cycles: self.hqp_failed_cycles,
         }
     }
 

@@ -194,6 +194,7 @@ fn the_robot_walks_10_s_at_0_3_m_s_over_can() {
         report.reason, report.cycles
     );
     assert_eq!(report.reason, StopReason::Finished, "{}", report.reason);
+    assert_eq!(report.hqp_failed_cycles, 0);
     assert!(height > 0.35, "{height}");
     assert!(walked > 0.3 * 10.0 * 0.7, "{walked}");
 }
