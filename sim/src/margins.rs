@@ -48,6 +48,8 @@ pub struct PushOutcome {
     /// Largest |v_x − desired| over the touchdowns from the 3rd after the push, m/s (NaN when
     /// fewer than 5 touchdowns followed it).
     pub max_error: f64,
+    /// Ticks on which a level of the whole-body QP failed (summary.json's `hqp_failed_ticks`).
+    pub hqp_failed_ticks: usize,
 }
 
 impl PushOutcome {
@@ -119,6 +121,7 @@ pub fn push_trial(trial: &PushTrial, touchdowns: &[f64]) -> Result<PushOutcome, 
     Ok(PushOutcome {
         fell: run.summary.fell,
         max_error,
+        hqp_failed_ticks: run.summary.hqp_failed_ticks,
     })
 }
 
@@ -167,13 +170,13 @@ pub fn step_scene(models: &Path, height: f64, up: bool) -> String {
     )
 }
 
-/// Walks a step scene written to `path` with sensor noise `seed` (`None`: exact sensors);
-/// true when the robot did not fall.
+/// Walks a step scene written to `path` with sensor noise `seed` (`None`: exact sensors):
+/// whether the robot did not fall, and on how many ticks a level of the whole-body QP failed.
 pub fn step_trial(
     path: &Path,
     seed: Option<u64>,
     placement: PlacementVelocity,
-) -> Result<bool, WalkError> {
+) -> Result<(bool, usize), WalkError> {
     let scene = Scene {
         path: path.to_path_buf(),
         name: path
@@ -184,7 +187,7 @@ pub fn step_trial(
         o.duration = STEP_TRIAL_S;
         o.noise = seed;
     })?;
-    Ok(!run.summary.fell)
+    Ok((!run.summary.fell, run.summary.hqp_failed_ticks))
 }
 
 /// What `slipwalk margins` tries.
@@ -359,7 +362,7 @@ pub fn run_margins(
                 .iter()
                 .zip(&stepped)
                 .filter(|((hh, uu, _, _), _)| *hh == h && *uu == up)
-                .map(|(_, r)| matches!(r, Ok(true)))
+                .map(|(_, r)| matches!(r, Ok((true, _))))
                 .collect();
             cells.push(cell(runs[0]));
             cells.push(format!(
@@ -372,6 +375,16 @@ pub fn run_margins(
     }
     let columns = ["up, exact", "up, noise", "down, exact", "down, noise"].map(String::from);
     report.push_str(&markdown_table("height", &columns, &rows));
+    let failed: usize = pushes
+        .iter()
+        .flatten()
+        .map(|o| o.hqp_failed_ticks)
+        .chain(stepped.iter().flatten().map(|s| s.1))
+        .sum();
+    let _ = writeln!(
+        report,
+        "\nA level of the whole-body QP failed on {failed} ticks of all runs."
+    );
     Ok(report)
 }
 
