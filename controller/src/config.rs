@@ -305,7 +305,7 @@ mod tests {
     #[test]
     fn bad_values_name_their_field() {
         type Spoil = fn(&mut Config);
-        let cases: [(Spoil, &str); 13] = [
+        let cases: [(Spoil, &str); 14] = [
             (|c| c.speed = f64::NAN, "speed"),
             (|c| c.gait.contact_debounce = 0, "gait"),
             (|c| c.gait.min_swing_fraction = f64::NAN, "gait"),
@@ -316,6 +316,7 @@ mod tests {
             (|c| c.slip.com_height = 0.6, "slip.com_height"),
             (|c| c.fault_damping = -1.0, "fault_damping"),
             (|c| c.hqp.rank_tol = f64::NAN, "hqp"),
+            (|c| c.hqp.regularization = 0.0, "hqp"),
             (|c| c.hqp.active_set.max_iterations = 0, "hqp"),
             (
                 |c| c.unloaded_stance_torque_scale = 1.5,

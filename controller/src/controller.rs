@@ -40,9 +40,10 @@ pub struct Diagnostics {
     /// Wall time of the whole-body QP, µs.
     pub hqp_us: f64,
     /// The whole-body QP's levels that failed this tick, as bits (bit i: the i-th of contact,
-    /// CoM height, posture, swing foot, CoM x, torque smoothing); 0 normally. A failed level
-    /// keeps the solution of the levels above it, so its task goes untracked for the tick;
-    /// the status stays as it was.
+    /// CoM height, posture, swing foot, CoM x, and with [`Config::torque_smoothing`] torque
+    /// smoothing); 0 normally, and 0 when no solve ran (a fault). A failed level keeps the
+    /// solution of the levels above it and the levels below hold its task there, so it goes
+    /// untracked for the tick; the status stays as it was.
     pub hqp_failed_levels: u32,
 }
 

@@ -450,3 +450,45 @@ fn task_rows(task: &mut crate::hqp::Task) -> (&mut DMatrix<f64>, &mut DVector<f6
     a.fill(0.0);
     (a, b)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{RobotModel, Vector7};
+
+    /// On both feet with a 0.5 N·m torque limit, far below what standing needs, the levels
+    /// must clamp several torques at once; one active-set iteration cannot, and the output's
+    /// bits are exactly the level reports' failures, in level order.
+    #[test]
+    fn failed_levels_are_the_level_reports_failures() {
+        let robot = RobotParams::table2();
+        let q = Vector7::from([-0.0264, 0.47, 0.0, -0.512, 0.765, -0.253, 0.765]);
+        let terms = RobotModel::new(&robot)
+            .unwrap()
+            .terms(&q, &Vector7::zeros())
+            .unwrap();
+        let cmd = WbcCommand {
+            stance: [true, true],
+            com: PointReference {
+                position: terms.com.position,
+                ..Default::default()
+            },
+            swing: None,
+            posture: [0.0; 3],
+            slopes: [0.0; 2],
+        };
+        let mut params = WbcParams::for_robot(&robot);
+        let mut wbc = Wbc::new(params).unwrap();
+        assert_eq!(wbc.solve(&terms, &cmd).unwrap().failed_levels, 0);
+        params.torque_limit = 0.5;
+        params.hqp.active_set.max_iterations = 1;
+        let mut wbc = Wbc::new(params).unwrap();
+        let bits = wbc.solve(&terms, &cmd).unwrap().failed_levels;
+        assert_eq!(wbc.level_name(0), Some("contact"));
+        assert_ne!(bits & 1, 0, "the contact level: {bits:#b}");
+        for (i, level) in wbc.levels().iter().enumerate() {
+            assert_eq!(bits >> i & 1 == 1, level.failed.is_some(), "level {i}");
+        }
+        assert!(wbc.output.torque.iter().all(|t| t.is_finite()));
+    }
+}

@@ -218,8 +218,10 @@ mod tests {
         s.do_step(0.5, 0.011).unwrap();
         s.set_reals(&[0], &[0.2]).unwrap();
         s.do_step(0.511, 0.004).unwrap();
-        let saved = s.snapshot();
+        let mut saved = s.snapshot();
         assert_eq!(saved.tuned.len(), 1);
+        // Both Integer outputs are written and read back in place.
+        saved.record.outputs.integer = [1, 0b10111];
         let bytes = to_bytes(&saved);
         let back = from_bytes(&bytes).unwrap();
         assert_eq!(

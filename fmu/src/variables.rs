@@ -350,8 +350,8 @@ pub const VARIABLES: [Variable;
         "hqp_failed_levels",
         IntegerOutput(1),
         None,
-        "WBC QP levels that failed on the last tick and kept the levels above's solution, as \
-         bits (1 contact, 2 CoM height, 4 posture, 8 swing foot, 16 CoM x); 0 normally",
+        "WBC QP levels that failed on the last tick and kept the solution of the levels above, \
+         as bits (1 contact, 2 CoM height, 4 posture, 8 swing foot, 16 CoM x); 0 normally",
     ),
 ];
 
@@ -532,6 +532,19 @@ mod tests {
             },
             N_INTEGER_OUTPUTS,
         );
+    }
+
+    #[test]
+    fn the_integer_outputs_are_the_status_and_the_failed_qp_levels() {
+        let mut a = slipwalk::Actuation {
+            status: slipwalk::Status::Walking,
+            ..Default::default()
+        };
+        a.diagnostics.hqp_failed_levels = 0b10011;
+        assert_eq!(Outputs::from_actuation(&a).integer, [1, 0b10011]);
+        let slot = |name: &str| VARIABLES.iter().find(|v| v.name == name).unwrap().slot;
+        assert_eq!(slot("status"), IntegerOutput(0));
+        assert_eq!(slot("hqp_failed_levels"), IntegerOutput(1));
     }
 
     #[test]

@@ -383,7 +383,7 @@ pub fn run_margins(
         .sum();
     let _ = writeln!(
         report,
-        "\nA level of the whole-body QP failed on {failed} ticks of all runs."
+        "\nA level of the whole-body QP failed on {failed} ticks of the push and step trials."
     );
     Ok(report)
 }

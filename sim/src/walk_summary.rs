@@ -12,8 +12,8 @@
 //! - `tick_us`: the walker's step as timed by the runner; `hqp_us`: the walker's own QP time
 //!   (ticks that report one);
 //!   `stiffness_us`: the touchdown optimizations' solve time; each {median, p99, max}.
-//! - `hqp_failed_ticks`: ticks on which a level of the walker's QP failed and kept the levels
-//!   above's solution (log.csv's `hqp_failed_levels` says which); 0 normally.
+//! - `hqp_failed_ticks`: ticks on which a level of the walker's QP failed and kept the solution
+//!   of the levels above (log.csv's `hqp_failed_levels` says which); 0 normally.
 //! - `realtime_factor`: simulated time / wall time of the loop, less the video's rendering.
 //! - `video`: with `--video`, the video's frames, size and rendering rate
 //!   ([`crate::walk_video::VideoStats`]).

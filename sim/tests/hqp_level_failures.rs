@@ -38,8 +38,12 @@ fn failed_levels_reach_the_diagnostics_summary_and_log() {
         run.ticks.len()
     );
     assert_eq!(run.summary.hqp_failed_ticks, failed.len());
-    // Five levels below the closed-form dynamics: contact … CoM x.
-    assert!(failed.iter().all(|&bits| bits < 1 << 5), "{failed:?}");
+    // Five levels below the closed-form dynamics: contact … CoM x; the contact level, the
+    // first to clamp the torques, fails on each (measured: 0b10111 and 0b10011).
+    assert!(
+        failed.iter().all(|&bits| bits < 1 << 5 && bits & 1 == 1),
+        "{failed:?}"
+    );
     let log = ticks_table(&run.ticks, false);
     let mut lines = log.lines();
     let column = lines

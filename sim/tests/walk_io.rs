@@ -586,6 +586,7 @@ fn outputs_of_a_short_run() {
         "tick_us",
         "hqp_us",
         "stiffness_us",
+        "hqp_failed_ticks",
         "realtime_factor",
     ] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");

@@ -41,7 +41,8 @@ impl Default for HqpSettings {
 }
 
 impl HqpSettings {
-    /// Tolerances finite and ≥ 0, at least one active-set iteration.
+    /// Tolerances finite and ≥ 0, the regularization > 0 (the active-set backend needs the
+    /// positive definite Hessian it makes), at least one active-set iteration.
     pub fn validate(&self) -> Result<(), String> {
         let tolerances = [
             ("rank_tol", self.rank_tol),
@@ -57,6 +58,9 @@ impl HqpSettings {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(format!("{name} must be finite and >= 0, got {value}"));
             }
+        }
+        if self.regularization == 0.0 {
+            return Err("regularization must be > 0".into());
         }
         if self.active_set.max_iterations == 0 {
             return Err("active_set.max_iterations must be >= 1".into());
@@ -94,7 +98,9 @@ pub struct LevelReport {
     pub rank_deficient: bool,
     /// The level had no freedom left (`null_dim_in == 0`); its task was not acted on.
     pub null_space_exhausted: bool,
-    /// The level's QP failed (numerically); the level kept the solution of the levels above.
+    /// The level's QP failed (the active set's iteration limit, or numerically): the level kept
+    /// the solution of the levels above, and the levels below it still hold its rows at
+    /// that solution (the null space shrinks by its rank as for a solved level).
     pub failed: Option<QpError>,
     /// Wall-clock time of the level.
     pub time: Duration,
