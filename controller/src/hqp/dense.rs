@@ -50,6 +50,7 @@ pub(crate) fn householder_qr(
     tau: &mut DVector<f64>,
     mut perm: Option<&mut [usize]>,
 ) {
+    let ld = a.nrows();
     if let Some(p) = perm.as_deref_mut() {
         for (j, pj) in p.iter_mut().take(cols).enumerate() {
             *pj = j;
@@ -57,10 +58,11 @@ pub(crate) fn householder_qr(
     }
     for k in 0..rows.min(cols) {
         if let Some(p) = perm.as_deref_mut() {
+            let s = a.as_slice();
             let mut best = k;
             let mut best_norm = -1.0;
             for j in k..cols {
-                let nrm: f64 = (k..rows).map(|i| a[(i, j)] * a[(i, j)]).sum();
+                let nrm: f64 = s[j * ld + k..j * ld + rows].iter().map(|v| v * v).sum();
                 if nrm > best_norm {
                     best_norm = nrm;
                     best = j;
@@ -71,31 +73,43 @@ pub(crate) fn householder_qr(
                 p.swap(k, best);
             }
         }
-        let x0 = a[(k, k)];
-        let tail: f64 = (k + 1..rows).map(|i| a[(i, k)] * a[(i, k)]).sum();
+        let (head, right) = a.as_mut_slice().split_at_mut((k + 1) * ld);
+        let ck = &mut head[k * ld..k * ld + rows];
+        let x0 = ck[k];
+        let tail: f64 = ck[k + 1..].iter().map(|v| v * v).sum();
         if tail == 0.0 {
             tau[k] = 0.0;
             continue;
         }
         let norm = (x0 * x0 + tail).sqrt();
         let beta = if x0 >= 0.0 { -norm } else { norm };
-        tau[k] = (beta - x0) / beta;
+        let t = (beta - x0) / beta;
+        tau[k] = t;
         let scale = 1.0 / (x0 - beta);
-        for i in k + 1..rows {
-            a[(i, k)] *= scale;
+        for v in &mut ck[k + 1..] {
+            *v *= scale;
         }
-        a[(k, k)] = beta;
-        for j in k + 1..cols {
-            let mut w = a[(k, j)];
-            for i in k + 1..rows {
-                w += a[(i, k)] * a[(i, j)];
-            }
-            w *= tau[k];
-            a[(k, j)] -= w;
-            for i in k + 1..rows {
-                a[(i, j)] -= w * a[(i, k)];
-            }
+        ck[k] = beta;
+        let v = &ck[k + 1..];
+        for col in right.chunks_exact_mut(ld).take(cols - k - 1) {
+            reflect(v, t, &mut col[k..rows]);
         }
+    }
+}
+
+/// `x ← (I − τ [1; v] [1; v]ᵀ) x` for the reflector `[1; v]`: `w = τ (x₀ + v·x₁..)`, summed
+/// in index order.
+#[inline(always)]
+fn reflect(v: &[f64], tau: f64, x: &mut [f64]) {
+    let (x0, rest) = x.split_first_mut().expect("a reflected block has a head");
+    let mut w = *x0;
+    for (vi, xi) in v.iter().zip(rest.iter()) {
+        w += vi * xi;
+    }
+    w *= tau;
+    *x0 -= w;
+    for (xi, vi) in rest.iter_mut().zip(v) {
+        *xi -= w * vi;
     }
 }
 
@@ -108,21 +122,16 @@ pub(crate) fn apply_qt(
     tau: &DVector<f64>,
     v: &mut DVector<f64>,
 ) {
+    let (ld, s) = (a.nrows(), a.as_slice());
+    let x = &mut v.as_mut_slice()[..rows];
     for k in 0..nrefl {
-        let mut w = v[k];
-        for i in k + 1..rows {
-            w += a[(i, k)] * v[i];
-        }
-        w *= tau[k];
-        v[k] -= w;
-        for i in k + 1..rows {
-            v[i] -= w * a[(i, k)];
-        }
+        reflect(&s[k * ld + k + 1..k * ld + rows], tau[k], &mut x[k..]);
     }
 }
 
 /// Writes the first `qcols` columns of the `rows × rows` orthogonal Q of [`householder_qr`]
-/// into the leading block of `q`.
+/// into the leading block of `q`. Reflector k leaves the columns j < k unit vectors, so it
+/// is applied to columns k.. only (as LAPACK's `dorg2r`).
 pub(crate) fn form_q(
     a: &DMatrix<f64>,
     rows: usize,
@@ -131,22 +140,17 @@ pub(crate) fn form_q(
     q: &mut DMatrix<f64>,
     qcols: usize,
 ) {
-    for j in 0..qcols {
-        for i in 0..rows {
-            q[(i, j)] = if i == j { 1.0 } else { 0.0 };
+    let (la, lq) = (a.nrows(), q.nrows());
+    let (s, qs) = (a.as_slice(), q.as_mut_slice());
+    for (j, col) in qs.chunks_exact_mut(lq).take(qcols).enumerate() {
+        for (i, v) in col[..rows].iter_mut().enumerate() {
+            *v = if i == j { 1.0 } else { 0.0 };
         }
     }
     for k in (0..nrefl).rev() {
-        for j in 0..qcols {
-            let mut w = q[(k, j)];
-            for i in k + 1..rows {
-                w += a[(i, k)] * q[(i, j)];
-            }
-            w *= tau[k];
-            q[(k, j)] -= w;
-            for i in k + 1..rows {
-                q[(i, j)] -= w * a[(i, k)];
-            }
+        let v = &s[k * la + k + 1..k * la + rows];
+        for col in qs.chunks_exact_mut(lq).take(qcols).skip(k) {
+            reflect(v, tau[k], &mut col[k..rows]);
         }
     }
 }

@@ -153,6 +153,10 @@ struct Workspace {
     tau_l: DVector<f64>,
     el: DVector<f64>,
     gq: DMatrix<f64>,
+    /// Cᵀ (n × m), so that a row of C x is a contiguous dot product.
+    ct: DMatrix<f64>,
+    /// `C x` at the current `x` (rows with a finite `d`).
+    cx: DVector<f64>,
     h: DVector<f64>,
     slack_col: Vec<usize>,
     qp_r: DMatrix<f64>,
@@ -249,6 +253,8 @@ impl HqpSolver {
             tau_l: DVector::zeros(n.max(pmax)),
             el: DVector::zeros(pmax),
             gq: DMatrix::zeros(m, n),
+            ct: DMatrix::zeros(n, m),
+            cx: DVector::zeros(m),
             h: DVector::zeros(m),
             slack_col: vec![NONE; m],
             qp_r: DMatrix::zeros(nvmax, nvmax),
@@ -344,7 +350,12 @@ impl HqpSolver {
                 got: z1.nrows(),
             });
         }
-        if x1.iter().chain(z1.iter()).any(|v| !v.is_finite()) {
+        if x1
+            .as_slice()
+            .iter()
+            .chain(z1.as_slice())
+            .any(|v| !v.is_finite())
+        {
             return Err(HqpError::NonFinite("closed-form top level"));
         }
         let r1 = z1.ncols();
@@ -378,11 +389,18 @@ impl HqpSolver {
             return Err(mismatch("tasks", self.task_count, problem.tasks().len()));
         }
         for t in problem.tasks() {
-            if t.a().iter().chain(t.b().iter()).any(|v| !v.is_finite()) {
+            // Slices, not nalgebra's strided iterators: this runs over every entry each tick.
+            if t.a()
+                .as_slice()
+                .iter()
+                .chain(t.b().as_slice())
+                .any(|v| !v.is_finite())
+            {
                 return Err(HqpError::NonFinite("task rows"));
             }
         }
-        if problem.c().iter().any(|v| !v.is_finite()) || problem.d().iter().any(|v| v.is_nan()) {
+        let (c, d) = (problem.c().as_slice(), problem.d().as_slice());
+        if c.iter().any(|v| !v.is_finite()) || d.iter().any(|v| v.is_nan()) {
             return Err(HqpError::NonFinite("inequality rows"));
         }
         Ok(())
@@ -396,6 +414,12 @@ impl HqpSolver {
     ) -> Result<(), HqpError> {
         let (n, m) = (self.vars, self.ineqs);
         let (c, d) = (problem.c(), problem.d());
+        for (t, col) in c.as_slice().chunks_exact(m.max(1)).enumerate() {
+            for (row, &v) in col.iter().enumerate() {
+                self.ws.ct[(t, row)] = v;
+            }
+        }
+        update_cx(&mut self.ws, d, &self.solution.x);
         for li in 0..self.levels.len() {
             let start = Instant::now();
             let soft_all = soft_first && li == 0;
@@ -460,8 +484,7 @@ impl HqpSolver {
                     if !d[row].is_finite() {
                         continue;
                     }
-                    let cx: f64 = (0..n).map(|t| c[(row, t)] * x[t]).sum();
-                    ws.h[row] = d[row] - cx;
+                    ws.h[row] = d[row] - ws.cx[row];
                     let gn: f64 = (0..r).map(|j| ws.gq[(row, j)].powi(2)).sum();
                     if gn.sqrt() <= f64::EPSILON {
                         ws.h[row] = f64::INFINITY; // this level cannot move the row
@@ -576,11 +599,11 @@ impl HqpSolver {
                 let ax: f64 = (0..n).map(|k| ws.a[(row, k)] * x[k]).sum();
                 res2 += (ws.b[row] - ax).powi(2);
             }
+            update_cx(ws, d, x);
             let mut slack2 = 0.0;
             for row in 0..m {
                 if d[row].is_finite() {
-                    let cx: f64 = (0..n).map(|t| c[(row, t)] * x[t]).sum();
-                    slack2 += (cx - d[row]).max(0.0).powi(2);
+                    slack2 += (ws.cx[row] - d[row]).max(0.0).powi(2);
                 }
             }
             report.residual = res2.sqrt();
@@ -590,6 +613,16 @@ impl HqpSolver {
             self.solution.levels[li] = report;
         }
         Ok(())
+    }
+}
+
+/// `ws.cx = C x` on the rows with a finite `d` (each a dot product in column order).
+fn update_cx(ws: &mut Workspace, d: &DVector<f64>, x: &DVector<f64>) {
+    let n = ws.ct.nrows();
+    for (row, col) in ws.ct.as_slice().chunks_exact(n.max(1)).enumerate() {
+        if d[row].is_finite() {
+            ws.cx[row] = col.iter().zip(x.as_slice()).map(|(c, x)| c * x).sum();
+        }
     }
 }
 
