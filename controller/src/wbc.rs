@@ -302,9 +302,10 @@ impl Wbc {
             .cholesky()
             .ok_or(WbcError::SingularInertia)?;
         let qdd0 = chol.solve(&(-terms.bias));
-        self.x1.fill(0.0);
+        // Slice fills: nalgebra's `fill` walks a strided iterator, element by element.
+        self.x1.as_mut_slice().fill(0.0);
         self.x1.rows_mut(0, NV).copy_from(&qdd0);
-        self.z1.fill(0.0);
+        self.z1.as_mut_slice().fill(0.0);
         for (k, j) in dof::ACTUATED.into_iter().enumerate() {
             let mut e = crate::model::Vector7::zeros();
             e[j] = 1.0;
@@ -447,7 +448,7 @@ fn contact_jacobian(terms: &ModelTerms, foot: Foot, r: f64, axis: usize, i: usiz
 /// A task's A (zeroed) and b for rewriting in place.
 fn task_rows(task: &mut crate::hqp::Task) -> (&mut DMatrix<f64>, &mut DVector<f64>) {
     let (a, b) = task.rows_mut();
-    a.fill(0.0);
+    a.as_mut_slice().fill(0.0);
     (a, b)
 }
 

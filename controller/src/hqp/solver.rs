@@ -496,8 +496,10 @@ impl HqpSolver {
                     }
                 }
                 let nv = r + ns;
-                ws.qp_r.view_mut((0, 0), (nv, nv)).fill(0.0);
-                ws.qp_c.rows_mut(0, nv).fill(0.0);
+                zero_columns(&mut ws.qp_r, nv, nv);
+                let nc_max = ws.qp_n.nrows();
+                zero_columns(&mut ws.qp_n, nv, nc_max);
+                ws.qp_c.as_mut_slice()[..nv].fill(0.0);
                 for j in 0..k {
                     for i in 0..=j {
                         ws.qp_r[(i, j)] = ws.l[(i, j)];
@@ -518,7 +520,6 @@ impl HqpSolver {
                     if !ws.h[row].is_finite() || !d[row].is_finite() {
                         continue;
                     }
-                    ws.qp_n.row_mut(nc).columns_mut(0, nv).fill(0.0);
                     for j in 0..r {
                         ws.qp_n[(nc, j)] = ws.gq[(row, j)];
                     }
@@ -535,7 +536,6 @@ impl HqpSolver {
                     nc += 1;
                     if sc != NONE && !soft_all {
                         // v_j ≤ (C_j x_{i−1}* − d_j)⁺: no more violation than accepted above.
-                        ws.qp_n.row_mut(nc).columns_mut(0, nv).fill(0.0);
                         ws.qp_n[(nc, sc)] = 1.0;
                         ws.qp_s[nc] = -ws.h[row];
                         ws.ids[nc] = m + row;
@@ -613,6 +613,14 @@ impl HqpSolver {
             self.solution.levels[li] = report;
         }
         Ok(())
+    }
+}
+
+/// Zeroes the leading `rows` entries of the first `cols` columns of `m`.
+fn zero_columns(m: &mut DMatrix<f64>, cols: usize, rows: usize) {
+    let ld = m.nrows();
+    for col in m.as_mut_slice().chunks_exact_mut(ld.max(1)).take(cols) {
+        col[..rows].fill(0.0);
     }
 }
 
