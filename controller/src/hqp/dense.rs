@@ -101,7 +101,9 @@ pub(crate) fn householder_qr(
 /// in index order.
 #[inline(always)]
 fn reflect(v: &[f64], tau: f64, x: &mut [f64]) {
-    let (x0, rest) = x.split_first_mut().expect("a reflected block has a head");
+    let Some((x0, rest)) = x.split_first_mut() else {
+        return;
+    };
     let mut w = *x0;
     for (vi, xi) in v.iter().zip(rest.iter()) {
         w += vi * xi;
