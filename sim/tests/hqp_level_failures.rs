@@ -38,6 +38,11 @@ fn failed_levels_reach_the_diagnostics_summary_and_log() {
         run.ticks.len()
     );
     assert_eq!(run.summary.hqp_failed_ticks, failed.len());
+    let table = run.summary.table();
+    assert!(
+        table.contains(&format!("a level failed on {} ticks", failed.len())),
+        "{table}"
+    );
     // Five levels below the closed-form dynamics: contact … CoM x; the contact level, the
     // first to clamp the torques, fails on each (measured: 0b10111 and 0b10011).
     assert!(
@@ -64,4 +69,5 @@ fn the_default_settings_fail_no_level_on_flat_ground() {
     assert!(!run.summary.fell);
     assert!(run.summary.steps > 10, "{} steps", run.summary.steps);
     assert_eq!(run.summary.hqp_failed_ticks, 0);
+    assert!(!run.summary.table().contains("level failed"));
 }
