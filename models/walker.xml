@@ -11,7 +11,7 @@
      Config keys (empty = default): robot (auto | paper | large), speed (m/s, 0.3), height (CoM
      height at support switch, m; preset's 0.40 m), torque_limit (N·m; 100 or 2500), noise (off |
      seed), qp (active-set | clarabel), placement (measured | predicted: Eq. 5 on the pendulum's
-     velocity at the landing time, README "Predicted foot placement"), the Table 3 gains com_kp_x com_kp_z com_kd_x com_kd_z
+     velocity at the landing time, docs/walking.md, "Predicted foot placement"), the Table 3 gains com_kp_x com_kp_z com_kd_x com_kd_z
      swing_kp_x swing_kp_z swing_kd_x swing_kd_z posture_kp posture_kd, and the names it reads:
      joints ("hip_r knee_r hip_l knee_l"), imu_quat, imu_gyro, imu_acc, touch_r (foot_r_touch),
      touch_l (foot_l_touch). -->

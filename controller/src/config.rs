@@ -125,7 +125,7 @@ impl Config {
     /// The robot's Eq. 5 on the [`PlacementVelocity::Predicted`] velocity, with
     /// [`GaitParams::predicted_placement_gains`](crate::gait::GaitParams), and a swing foot 4×
     /// as stiff (k_p × 4, k_d × 2: the same damping ratio) that follows its target when a push
-    /// moves it (README: "Predicted foot placement"). The measured velocity's gains count on
+    /// moves it (docs/walking.md: "Predicted foot placement"). The measured velocity's gains count on
     /// the foot lagging its swinging target; with that lag gone the course falls.
     pub fn with_predicted_placement(mut self) -> Self {
         self.gait.placement_velocity = PlacementVelocity::Predicted;

@@ -102,7 +102,7 @@ impl SwingFoot {
     /// `target_vx`). The velocity carries the target's motion (`target_vx`·b); the
     /// acceleration leaves out its derivative 2·`target_vx`·ḃ on purpose: with it the foot
     /// lands nearer ζ_x and the course falls more often (204 of noise seeds 1–256 walk,
-    /// against 240; README, "Where the course's touchdown errors come from").
+    /// against 240; docs/walking.md, "Where the course's touchdown errors come from").
     pub fn at(&self, t: f64, target_x: f64, target_vx: f64) -> Waypoint {
         let [s, inv, inv2] = self.phase(t);
         let s = s.clamp(0.0, 1.0);

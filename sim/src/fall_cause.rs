@@ -1,6 +1,6 @@
 //! `slipwalk falls`: walks a scene with `--noise` seeds (or, with exact sensors, from start
 //! positions shifted along x) and says where and how each fall began, from MuJoCo's true state
-//! (the README's noise-row figures).
+//! (the noise-row figures of docs/walking.md).
 //!
 //! - **Where**: the box of a corner landing, else the terrain feature under the last foothold
 //!   ([`Terrain::under`]; under the CoM if the walk never stepped).

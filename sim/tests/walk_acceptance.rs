@@ -7,7 +7,7 @@
 //! 4. course with sensor noise (seeds 1–16): no fall;
 //! 5. the large robot on its course: no fall.
 //!
-//! and what the predicted placement (an option, README: "Predicted foot placement") gains.
+//! and what the predicted placement (an option, docs/walking.md: "Predicted foot placement") gains.
 //!
 //! Speed errors are MuJoCo's true CoM v_x at the touchdowns after the 3 start-up steps
 //! (walk_summary.rs). What the controller achieves so far runs (flat 20 s at 0.3 and 0.1 m/s,
@@ -175,7 +175,7 @@ fn course_with_noise() {
     assert!(fell.is_empty(), "seeds {fell:?} of 1-16 fall");
 }
 
-/// The predicted placement (README: "Predicted foot placement"): flat ground at 0.1 and
+/// The predicted placement (docs/walking.md: "Predicted foot placement"): flat ground at 0.1 and
 /// 0.3 m/s within 0.03 m/s (0.007 and 0.029; the measured placement: 0.064 at 0.1 m/s), and
 /// the 12 ±1 N·s pushes of `margins --placement predicted` recovered within 0.05 m/s from the
 /// 3rd touchdown (0.01–0.04; the measured placement: 0.09–0.26).
