@@ -387,7 +387,7 @@ impl<B: Bus, C: Clock> Master<B, C> {
     pub fn start_up(&mut self) -> Result<(), StartupError> {
         let r = self.try_start_up();
         if r.is_err() {
-            self.disable_all_now();
+            self.enter_safe_state(None);
         }
         r
     }
@@ -439,11 +439,16 @@ impl<B: Bus, C: Clock> Master<B, C> {
         self.send(cob::SYNC, &[]);
     }
 
-    /// Safe state outside the loop (start-up failed): zero torque + quick stop, then disable
-    /// voltage, by PDO (with SYNC for synchronous RPDOs) and NMT pre-operational.
-    pub fn disable_all_now(&mut self) {
+    /// Safe state: zero torque + quick stop, then disable voltage (at `disable_at`, ns, when
+    /// given: one cycle later in the loop; at once after a failed start-up), by PDO with SYNC
+    /// for synchronous RPDOs, and NMT pre-operational. A read window lets the drives act and
+    /// answer (EMCY), and what they send is logged.
+    pub fn enter_safe_state(&mut self, disable_at: Option<u64>) {
         self.send_commands(controlword::QUICK_STOP, &[0; 4]);
         self.sync();
+        if let Some(at) = disable_at {
+            self.clock.sleep_until(at);
+        }
         self.send_commands(controlword::DISABLE_VOLTAGE, &[0; 4]);
         self.sync();
         self.send(cob::NMT, &NmtCommand::PreOperational.payload(0));

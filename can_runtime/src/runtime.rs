@@ -10,10 +10,8 @@
 use crate::bus::Bus;
 use crate::cia402::controlword;
 use crate::clock::Clock;
-use crate::cob;
 use crate::cycle_log::CycleLog;
 use crate::master::Master;
-use crate::nmt::NmtCommand;
 use crate::stop::StopReason;
 use crate::timing::{CycleStats, Schedule};
 use slipwalk::{Controller, Sensors, Status};
@@ -189,7 +187,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         }
         let cycles = self.cycle;
         let (deadline, period) = (self.schedule.deadline(cycles), self.schedule.period);
-        self.safe_state(deadline, period);
+        self.master.enter_safe_state(Some(deadline + period));
         if reason.is_fault() {
             eprintln!("slipwalk-can: safe state: {reason}");
         }
@@ -202,23 +200,5 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             stats: self.stats.clone(),
             hqp_failed_cycles: self.hqp_failed_cycles,
         }
-    }
-
-    /// Zero torque + quick stop now, disable voltage one cycle later, then NMT
-    /// pre-operational.
-    fn safe_state(&mut self, deadline: u64, period: u64) {
-        let m = &mut self.master;
-        m.send_commands(controlword::QUICK_STOP, &[0; 4]);
-        m.sync();
-        m.clock.sleep_until(deadline + period);
-        m.send_commands(controlword::DISABLE_VOLTAGE, &[0; 4]);
-        m.sync();
-        m.send(cob::NMT, &NmtCommand::PreOperational.payload(0));
-        // Give the drives a read window to act and answer (EMCY), and log what they send.
-        let now = m.clock.now_ns();
-        m.clock
-            .sleep_until(now + u64::from(m.config.bus.read_after_sync_us) * 1000);
-        m.drain();
-        m.flush_log();
     }
 }
