@@ -377,6 +377,7 @@ mod tests {
                     tick_us: 0.0,
                     push_force: 0.0,
                     touch: [0.0; 2],
+                    desired_speed: 0.3,
                 };
                 t.diagnostics.stance = Some(Foot::Right);
                 t.truth.feet[0][0] = foot_speed * (time - 0.8).max(0.0);

@@ -23,6 +23,7 @@ pub mod scene;
 pub mod sensor_map;
 pub mod sensor_noise;
 pub mod slip_experiment;
+pub mod speed_change;
 pub mod stats;
 pub mod terrain;
 pub mod walk;

@@ -12,6 +12,7 @@ use slipwalk_sim::plot::{Panel, Series, Style, panels_png};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::robot_preset::Robot;
 use slipwalk_sim::slip_experiment::{self, SlipExperiment, SlipRun};
+use slipwalk_sim::speed_change::SpeedChange;
 use slipwalk_sim::walk::{self, Driver, WalkOptions};
 use slipwalk_sim::walk_video::VideoSettings;
 use slipwalk_sim::{csv, fall_cause, falls_figure, margins, scene, stats, walk_report};
@@ -68,6 +69,10 @@ enum Command {
             allow_hyphen_values = true
         )]
         push: Vec<Push>,
+        /// The desired speed becomes SPEED_MPS at T s (the controller's set_speed; the gait
+        /// ramps to it by 0.1 m/s per step). Repeatable, in order of time; needs --inprocess.
+        #[arg(long, value_name = "T,SPEED_MPS", allow_hyphen_values = true)]
+        speed_change: Vec<SpeedChange>,
         /// Gaussian sensor noise with this seed (§4.1). σ: joint velocity 0.05 rad/s, IMU
         /// pitch 0.005 rad, pitch rate 0.02 rad/s, acceleration 0.1 m/s², foot touch force
         /// 1 % of the robot's weight (before the 5 %-of-weight contact threshold).
@@ -244,6 +249,7 @@ fn main() -> ExitCode {
             speed,
             duration,
             push,
+            speed_change,
             noise,
             noise_scale,
             start_shift,
@@ -268,6 +274,7 @@ fn main() -> ExitCode {
                     speed,
                     duration,
                     pushes: push,
+                    speed_changes: speed_change,
                     noise,
                     noise_scale,
                     start_shift,

@@ -32,6 +32,7 @@ use crate::robot_preset::Robot;
 use crate::scene::Scene;
 use crate::sensor_map::{self, SensorMap};
 use crate::sensor_noise::{NoiseSigmas, SensorNoise};
+use crate::speed_change::SpeedChange;
 use crate::walk_summary::{self, Summary};
 use crate::walk_video::{Video, VideoRecorder, VideoSettings};
 use crate::walker::Walker;
@@ -63,6 +64,8 @@ pub struct WalkOptions {
     pub robot: Option<Robot>,
     /// Desired speed (m/s).
     pub speed: f64,
+    /// Changes of the desired speed during the run, in order of time (in process only).
+    pub speed_changes: Vec<SpeedChange>,
     /// Simulated time (s).
     pub duration: f64,
     pub pushes: Vec<Push>,
@@ -90,6 +93,7 @@ impl WalkOptions {
             driver: Driver::default(),
             robot: None,
             speed: 0.3,
+            speed_changes: Vec::new(),
             duration: 20.0,
             pushes: Vec::new(),
             noise: None,
@@ -183,6 +187,8 @@ pub struct TickRecord {
     /// The feet's touch sensors [right, left] before `--noise` (N): MuJoCo's normal contact
     /// force under the torques of the tick before.
     pub touch: [f64; 2],
+    /// The desired speed in force (m/s): `--speed`, or the last `--speed-change`.
+    pub desired_speed: f64,
 }
 
 /// Consecutive ticks of one single-support stance (the same touchdown count) with its foot:
@@ -214,6 +220,8 @@ pub struct StepRecord {
     /// True CoM at the touchdown tick.
     pub com: [f64; 2],
     pub com_vel: [f64; 2],
+    /// The desired speed in force (m/s).
+    pub desired_speed: f64,
 }
 
 /// A finished run.
@@ -245,6 +253,25 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
             "--speed must be in [0, {}] m/s, got {speed}",
             Config::MAX_SPEED
         )));
+    }
+    let mut previous = f64::NEG_INFINITY;
+    for c in &options.speed_changes {
+        if !(0.0..=Config::MAX_SPEED).contains(&c.speed) {
+            return Err(WalkError::Options(format!(
+                "--speed-change at {} s: the speed must be in [0, {}] m/s, got {}",
+                c.time,
+                Config::MAX_SPEED,
+                c.speed
+            )));
+        }
+        if c.time >= d || c.time <= previous {
+            return Err(WalkError::Options(format!(
+                "--speed-change at {} s: the changes' times must increase and lie before the \
+                 run's end ({d} s)",
+                c.time
+            )));
+        }
+        previous = c.time;
     }
     if let Some(late) = options.pushes.iter().find(|p| p.time >= d) {
         return Err(WalkError::Options(format!(
@@ -336,6 +363,11 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
     let qp = plugin_config(model, "qp");
     let placement = plugin_config(model, "placement");
     let robot = plugin_config(model, "robot");
+    if !options.speed_changes.is_empty() {
+        return Err(WalkError::Options(
+            "--speed-change needs --inprocess: the plugin's speed is fixed by its <config>".into(),
+        ));
+    }
     let mismatch = if plugin.speed != options.speed {
         Some(format!(
             "--speed {} but the plugin's speed is {}",
@@ -425,6 +457,16 @@ enum Drive<W> {
 }
 
 impl<W: Walker> Drive<W> {
+    fn set_speed(&mut self, speed: f64) -> Result<(), WalkError> {
+        match self {
+            Self::InProcess { walker, .. } => walker.set_speed(speed).map_err(WalkError::Walker),
+            Self::Plugin(_) => Err(WalkError::Options(
+                "--speed-change needs --inprocess: the plugin's speed is fixed by its <config>"
+                    .into(),
+            )),
+        }
+    }
+
     fn tick(&mut self, data: &mut MjData<&MjModel>, input: &Sensors) -> Actuation {
         match self {
             Self::InProcess { walker, actuators } => {
@@ -494,8 +536,9 @@ where
     let mut recorder = options
         .video
         .map(|v| {
-            let distance = options.speed * options.duration;
-            VideoRecorder::new(&model, v, torso, start.com[1], distance, options.speed)
+            let fastest = options.speed_changes.iter().map(|c| c.speed);
+            let distance = fastest.fold(options.speed, f64::max) * options.duration;
+            VideoRecorder::new(&model, v, torso, start.com[1], distance)
         })
         .transpose()
         .map_err(WalkError::Video)?;
@@ -505,8 +548,14 @@ where
     let mut ticks = Vec::with_capacity(n_ticks);
     let mut steps: Vec<StepRecord> = Vec::new();
     let mut fall: Option<(FallReason, f64)> = None;
+    let mut desired_speed = options.speed;
+    let mut changes = options.speed_changes.iter().peekable();
     let wall = Instant::now();
     for k in 0..n_ticks {
+        while let Some(c) = changes.next_if(|c| c.time <= data.time()) {
+            drive.set_speed(c.speed)?;
+            desired_speed = c.speed;
+        }
         data.forward();
         let mut m = sensors.read(&data);
         let touch = m.touch;
@@ -524,7 +573,8 @@ where
         };
         let time = data.time();
         if let Some(td) = out.diagnostics.touchdown {
-            steps.push(step_record(&steps, time, &out.diagnostics, td, &state));
+            let step = step_record(&steps, time, &out.diagnostics, td, &state, desired_speed);
+            steps.push(step);
         }
         let reason = falls
             .check(&state)
@@ -539,6 +589,7 @@ where
             tick_us,
             push_force: 0.0,
             touch,
+            desired_speed,
         };
         if let Some(recorder) = recorder.as_mut() {
             recorder
@@ -603,6 +654,7 @@ fn step_record(
     d: &Diagnostics,
     touchdown: TouchdownReport,
     state: &TrueState,
+    desired_speed: f64,
 ) -> StepRecord {
     let length = d.stance.map_or(f64::NAN, |foot| {
         let i = foot as usize;
@@ -618,6 +670,7 @@ fn step_record(
         touchdown,
         com: state.com,
         com_vel: state.com_vel,
+        desired_speed,
     }
 }
 

@@ -38,7 +38,7 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
          com_x,com_z,com_vx,com_vz,ref_x,ref_z,ref_vx,ref_vz,foot_target_x,foot_target_z,\
          spring_length,tau_hip_r,tau_knee_r,tau_hip_l,tau_knee_l,\
          imu_pitch,imu_pitch_rate,imu_ax,imu_az,contact_r,contact_l,tick_us,hqp_us,push_force,\
-         force_r_x,force_r_z,force_l_x,force_l_z,touch_r,touch_l,hqp_failed_levels",
+         force_r_x,force_r_z,force_l_x,force_l_z,touch_r,touch_l,hqp_failed_levels,speed_desired",
     );
     if ground_truth {
         out.push_str(
@@ -86,6 +86,7 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
         row(&mut out, &d.contact_force);
         row(&mut out, &t.touch);
         let _ = write!(out, ",{}", d.hqp_failed_levels);
+        row(&mut out, &[t.desired_speed]);
         if ground_truth {
             let g = &t.truth;
             row(&mut out, &[g.com[0], g.com[1], g.com_vel[0], g.com_vel[1]]);
@@ -105,7 +106,7 @@ pub fn ticks_table(ticks: &[TickRecord], ground_truth: bool) -> String {
 pub fn steps_table(steps: &[StepRecord]) -> String {
     let mut out = String::from(
         "n,t,stance,period,length,ks1,ks2,b1,b2,v_x,v_y,h,v_x_desired,v_y_desired,h_desired,\
-         true_com_x,true_com_z,true_com_vx,true_com_vz,solve_status,solve_us,converged\n",
+         true_com_x,true_com_z,true_com_vx,true_com_vz,solve_status,solve_us,converged,speed_desired\n",
     );
     for s in steps {
         let td = &s.touchdown;
@@ -117,8 +118,8 @@ pub fn steps_table(steps: &[StepRecord]) -> String {
         row(&mut out, &[s.com[0], s.com[1], s.com_vel[0], s.com_vel[1]]);
         let _ = writeln!(
             out,
-            ",{},{:.1},{}",
-            td.solve_status, td.solve_us, td.converged
+            ",{},{:.1},{},{:.6}",
+            td.solve_status, td.solve_us, td.converged, s.desired_speed
         );
     }
     out

@@ -106,7 +106,6 @@ pub fn write_figures(dir: &Path, run: &WalkRun) -> Result<(), String> {
         .map(|t| (t.time, t.diagnostics.spring_length))
         .collect();
     let all = || run.ticks.iter();
-    let desired = run.summary.desired_speed_mps;
     let fig7 = [
         Panel {
             title: "(a) stiffness at touchdown",
@@ -156,7 +155,7 @@ pub fn write_figures(dir: &Path, run: &WalkRun) -> Result<(), String> {
                 ),
                 series(
                     "desired",
-                    all().map(|t| (t.time, desired)).collect(),
+                    all().map(|t| (t.time, t.desired_speed)).collect(),
                     GREY,
                     false,
                 ),

@@ -5,7 +5,10 @@
 //!   of §4.1: "accelerated to 0.3 m/s in three steps") to the end; before it, the whole run.
 //! - `max_speed_error_mps`: max |true CoM v_x at a touchdown − desired| over the touchdowns
 //!   after the first [`STARTUP_STEPS`] (MuJoCo's true velocity, not the controller's estimate;
-//!   `null` without such touchdowns).
+//!   `null` without such touchdowns). The desired speed is the one in force at the touchdown
+//!   (`--speed`, or the last `--speed-change`); the first [`STARTUP_STEPS`] touchdowns after a
+//!   change are its ramp and do not count either.
+//! - `desired_speed_mps`: `--speed`, the desired speed until the first of `speed_changes`.
 //! - `max_spring_length_m`: max true |CoM − stance foot centre| while a stance foot is set;
 //!   `max_spring_length_estimate_m` the same from the controller's diagnostics.
 //! - `ks_mean_npm`, `b_mean_nspm`: means over touchdowns of the parameters chosen there.
@@ -23,6 +26,7 @@ use crate::ground_truth::TrueState;
 use crate::push::Push;
 use crate::robot_preset::Robot;
 use crate::sensor_noise::NoiseSigmas;
+use crate::speed_change::SpeedChange;
 use crate::stats::{self, Spread};
 use crate::walk::{StepRecord, TickRecord, WalkOptions};
 use crate::walk_video::VideoStats;
@@ -66,6 +70,7 @@ pub struct Summary {
     pub contact_threshold_n: f64,
     pub noise: Option<NoiseSummary>,
     pub pushes: Vec<Push>,
+    pub speed_changes: Vec<SpeedChange>,
     pub qp: &'static str,
     /// The CoM velocity Eq. 5 read: "measured" (§4.1) or "predicted".
     pub placement: &'static str,
@@ -105,7 +110,19 @@ pub fn summarize(f: &RunFacts) -> Summary {
         Some(s) if f.end_time > s.time => (f.end.com[0] - s.com[0]) / (f.end_time - s.time),
         _ => distance / f.end_time.max(f64::MIN_POSITIVE),
     };
-    let later = f.steps.iter().skip(STARTUP_STEPS);
+    let changes = &f.options.speed_changes;
+    // A touchdown counts once STARTUP_STEPS touchdowns have come since the start and the
+    // latest change.
+    let counted = f.steps.iter().enumerate().filter(|&(i, s)| {
+        let since_change = changes
+            .iter()
+            .rev()
+            .find(|c| c.time <= s.time)
+            .map_or(i, |c| {
+                f.steps[..i].iter().filter(|p| p.time >= c.time).count()
+            });
+        i >= STARTUP_STEPS && since_change >= STARTUP_STEPS
+    });
     let n = f.steps.len() as f64;
     let mean = |i: usize| f.steps.iter().map(|s| s.spring[i]).sum::<f64>() / n;
     let any_steps = !f.steps.is_empty();
@@ -129,7 +146,7 @@ pub fn summarize(f: &RunFacts) -> Summary {
         steps: f.steps.len(),
         desired_speed_mps: desired,
         mean_speed_mps: mean_speed,
-        max_speed_error_mps: max_of(later.map(|s| (s.com_vel[0] - desired).abs())),
+        max_speed_error_mps: max_of(counted.map(|(_, s)| (s.com_vel[0] - s.desired_speed).abs())),
         max_spring_length_m: max_of(f.ticks.iter().filter_map(spring_length)),
         max_spring_length_estimate_m: max_of(
             f.ticks
@@ -153,6 +170,7 @@ pub fn summarize(f: &RunFacts) -> Summary {
         contact_threshold_n: f.threshold,
         noise: f.sigmas.map(|(seed, sigmas)| NoiseSummary { seed, sigmas }),
         pushes: f.options.pushes.clone(),
+        speed_changes: changes.clone(),
         qp: f.options.qp.name(),
         placement: f.options.placement.as_str(),
         video: None,
@@ -173,6 +191,16 @@ impl Summary {
                 )
             })
         };
+        let changes = match &self.speed_changes[..] {
+            [] => String::new(),
+            c => {
+                let each: Vec<String> = c
+                    .iter()
+                    .map(|c| format!("{:.2} from {} s", c.speed, c.time))
+                    .collect();
+                format!(" ({})", each.join(", "))
+            }
+        };
         let failures = match self.hqp_failed_ticks {
             0 => String::new(),
             n => format!("; a level failed on {n} ticks (log.csv hqp_failed_levels)"),
@@ -192,7 +220,8 @@ impl Summary {
                 self.distance_m, self.steps
             ),
             format!(
-                "  speed              desired {:.2} m/s, mean {:.3} m/s, max touchdown error {}",
+                "  speed              desired {:.2} m/s{changes}, mean {:.3} m/s, max touchdown \
+                 error {}",
                 self.desired_speed_mps,
                 self.mean_speed_mps,
                 opt(self.max_speed_error_mps, "m/s")

@@ -126,7 +126,6 @@ pub struct VideoRecorder {
     renderer: MjRenderer,
     gif: GifWriter,
     settings: VideoSettings,
-    desired_speed: f64,
     /// Simulated time of the next frame.
     next: f64,
     /// Frames rendered (the GIF also holds a 1-pixel frame after a fall).
@@ -137,15 +136,13 @@ pub struct VideoRecorder {
 
 impl VideoRecorder {
     /// A GL context and renderer for `model`, tracking the subtree CoM of `body` (standing
-    /// at `com_height` m), the background posts laid out for a walk of `distance` m at
-    /// `desired_speed`.
+    /// at `com_height` m), the background posts laid out for a walk of `distance` m.
     pub fn new(
         model: &MjModel,
         settings: VideoSettings,
         body: usize,
         com_height: f64,
         distance: f64,
-        desired_speed: f64,
     ) -> Result<Self, String> {
         settings.validate()?;
         let global = &model.vis().global;
@@ -223,7 +220,6 @@ impl VideoRecorder {
             renderer,
             gif,
             settings,
-            desired_speed,
             next: 0.0,
             rendered: 0,
             render_s: 0.0,
@@ -256,7 +252,7 @@ impl VideoRecorder {
         frame_overlay::draw(
             &mut rgb,
             (self.settings.width, self.settings.height),
-            &overlay_lines(tick, self.desired_speed),
+            &overlay_lines(tick),
             banner.as_deref(),
         )?;
         self.gif.push(&rgb).map_err(|e| e.to_string())?;
@@ -302,7 +298,7 @@ fn post_positions(distance: f64) -> Vec<f64> {
 }
 
 /// The overlay's lines for a tick: time and distance, true CoM speed, gait phase, ks.
-pub fn overlay_lines(tick: &TickRecord, desired_speed: f64) -> Vec<String> {
+pub fn overlay_lines(tick: &TickRecord) -> Vec<String> {
     let d = &tick.diagnostics;
     let stance = match d.stance {
         Some(Foot::Right) => "right stance",
@@ -313,7 +309,7 @@ pub fn overlay_lines(tick: &TickRecord, desired_speed: f64) -> Vec<String> {
         format!("t {:5.2} s   x {:5.2} m", tick.time, tick.truth.com[0]),
         format!(
             "v {:5.2} m/s (desired {:.2})",
-            tick.truth.com_vel[0], desired_speed
+            tick.truth.com_vel[0], tick.desired_speed
         ),
         format!("step {}  {stance}  {:.2} s", d.step, d.phase),
         format!("ks {:.0} / {:.0} N/m", d.spring[0], d.spring[1]),

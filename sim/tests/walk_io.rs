@@ -588,6 +588,7 @@ fn outputs_of_a_short_run() {
         "stiffness_us",
         "hqp_failed_ticks",
         "realtime_factor",
+        "speed_changes",
     ] {
         assert!(summary.get(key).is_some(), "summary.json lacks {key}");
     }
