@@ -3,6 +3,10 @@
 //! A run's changes come in order of time; the desired speed in force at a tick is the last
 //! change at or before it, else `--speed`.
 
+/// How far (s) a tick's time may fall short of a change's and still be at it: MuJoCo's time
+/// is a running sum of timesteps (tick 3000 of a 0.5 ms scene is at 5.999999999999394 s).
+pub const TIME_TOLERANCE: f64 = 1e-6;
+
 use std::fmt;
 use std::str::FromStr;
 
@@ -23,7 +27,7 @@ impl fmt::Display for SpeedChangeParseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "bad speed change {:?}: expected T,SPEED_MPS with T ≥ 0",
+            "bad speed change {:?}: expected T,SPEED_MPS, two finite numbers with T ≥ 0",
             self.0
         )
     }
@@ -46,11 +50,11 @@ impl FromStr for SpeedChange {
 }
 
 /// The desired speed in force at `t`: the last of `changes` (in order of time) at or before
-/// `t`, else `initial`.
+/// `t` (within [`TIME_TOLERANCE`]), else `initial`.
 pub fn desired_at(initial: f64, changes: &[SpeedChange], t: f64) -> f64 {
     changes
         .iter()
-        .take_while(|c| c.time <= t)
+        .take_while(|c| c.time <= t + TIME_TOLERANCE)
         .last()
         .map_or(initial, |c| c.speed)
 }
@@ -82,6 +86,7 @@ mod tests {
         ];
         assert_eq!(desired_at(0.3, &changes, 5.998), 0.3);
         assert_eq!(desired_at(0.3, &changes, 6.0), 0.1);
+        assert_eq!(desired_at(0.3, &changes, 5.999999999999394), 0.1);
         assert_eq!(desired_at(0.3, &changes, 11.9), 0.1);
         assert_eq!(desired_at(0.3, &changes, 20.0), 0.5);
         assert_eq!(desired_at(0.3, &[], 20.0), 0.3);

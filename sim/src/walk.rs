@@ -32,7 +32,7 @@ use crate::robot_preset::Robot;
 use crate::scene::Scene;
 use crate::sensor_map::{self, SensorMap};
 use crate::sensor_noise::{NoiseSigmas, SensorNoise};
-use crate::speed_change::SpeedChange;
+use crate::speed_change::{self, SpeedChange};
 use crate::walk_summary::{self, Summary};
 use crate::walk_video::{Video, VideoRecorder, VideoSettings};
 use crate::walker::Walker;
@@ -256,6 +256,12 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
     }
     let mut previous = f64::NEG_INFINITY;
     for c in &options.speed_changes {
+        if !(c.time.is_finite() && c.time >= 0.0) {
+            return Err(WalkError::Options(format!(
+                "--speed-change at {} s: the time must be finite and ≥ 0",
+                c.time
+            )));
+        }
         if !(0.0..=Config::MAX_SPEED).contains(&c.speed) {
             return Err(WalkError::Options(format!(
                 "--speed-change at {} s: the speed must be in [0, {}] m/s, got {}",
@@ -549,12 +555,12 @@ where
     let mut steps: Vec<StepRecord> = Vec::new();
     let mut fall: Option<(FallReason, f64)> = None;
     let mut desired_speed = options.speed;
-    let mut changes = options.speed_changes.iter().peekable();
     let wall = Instant::now();
     for k in 0..n_ticks {
-        while let Some(c) = changes.next_if(|c| c.time <= data.time()) {
-            drive.set_speed(c.speed)?;
-            desired_speed = c.speed;
+        let desired = speed_change::desired_at(options.speed, &options.speed_changes, data.time());
+        if desired != desired_speed {
+            drive.set_speed(desired)?;
+            desired_speed = desired;
         }
         data.forward();
         let mut m = sensors.read(&data);

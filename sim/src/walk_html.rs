@@ -81,8 +81,12 @@ fn outcome(run: &WalkRun) -> (String, &'static str) {
         ),
         _ => (
             format!(
-                "Walked {:.2} s: {} steps, {:.2} m at {:.3} m/s (desired {:.2})",
-                s.duration_s, s.steps, s.distance_m, s.mean_speed_mps, s.desired_speed_mps
+                "Walked {:.2} s: {} steps, {:.2} m at {:.3} m/s (desired {})",
+                s.duration_s,
+                s.steps,
+                s.distance_m,
+                s.mean_speed_mps,
+                s.desired_speeds()
             ),
             "ok",
         ),

@@ -6,8 +6,8 @@
 //! - `max_speed_error_mps`: max |true CoM v_x at a touchdown − desired| over the touchdowns
 //!   after the first [`STARTUP_STEPS`] (MuJoCo's true velocity, not the controller's estimate;
 //!   `null` without such touchdowns). The desired speed is the one in force at the touchdown
-//!   (`--speed`, or the last `--speed-change`); the first [`STARTUP_STEPS`] touchdowns after a
-//!   change are its ramp and do not count either.
+//!   (`--speed`, or the last `--speed-change`); the first [`STARTUP_STEPS`] touchdowns from the
+//!   tick the speed in force changed are its ramp and do not count either.
 //! - `desired_speed_mps`: `--speed`, the desired speed until the first of `speed_changes`.
 //! - `max_spring_length_m`: max true |CoM − stance foot centre| while a stance foot is set;
 //!   `max_spring_length_estimate_m` the same from the controller's diagnostics.
@@ -110,17 +110,20 @@ pub fn summarize(f: &RunFacts) -> Summary {
         Some(s) if f.end_time > s.time => (f.end.com[0] - s.com[0]) / (f.end_time - s.time),
         _ => distance / f.end_time.max(f64::MIN_POSITIVE),
     };
-    let changes = &f.options.speed_changes;
-    // A touchdown counts once STARTUP_STEPS touchdowns have come since the start and the
-    // latest change.
+    // The ticks on which the speed in force changed; a touchdown counts once STARTUP_STEPS
+    // touchdowns have come since the start and since the latest of them.
+    let changed: Vec<f64> = f
+        .ticks
+        .windows(2)
+        .filter(|w| w[1].desired_speed != w[0].desired_speed)
+        .map(|w| w[1].time)
+        .collect();
     let counted = f.steps.iter().enumerate().filter(|&(i, s)| {
-        let since_change = changes
+        let since_change = changed
             .iter()
             .rev()
-            .find(|c| c.time <= s.time)
-            .map_or(i, |c| {
-                f.steps[..i].iter().filter(|p| p.time >= c.time).count()
-            });
+            .find(|&&c| c <= s.time)
+            .map_or(i, |&c| f.steps[..i].iter().filter(|p| p.time >= c).count());
         i >= STARTUP_STEPS && since_change >= STARTUP_STEPS
     });
     let n = f.steps.len() as f64;
@@ -170,7 +173,7 @@ pub fn summarize(f: &RunFacts) -> Summary {
         contact_threshold_n: f.threshold,
         noise: f.sigmas.map(|(seed, sigmas)| NoiseSummary { seed, sigmas }),
         pushes: f.options.pushes.clone(),
-        speed_changes: changes.clone(),
+        speed_changes: f.options.speed_changes.clone(),
         qp: f.options.qp.name(),
         placement: f.options.placement.as_str(),
         video: None,
@@ -178,6 +181,19 @@ pub fn summarize(f: &RunFacts) -> Summary {
 }
 
 impl Summary {
+    /// "0.30 m/s", or with speed changes "0.30 m/s (0.10 from 6 s, 0.30 from 12 s)".
+    pub fn desired_speeds(&self) -> String {
+        let each: Vec<String> = self
+            .speed_changes
+            .iter()
+            .map(|c| format!("{:.2} from {} s", c.speed, c.time))
+            .collect();
+        match each.is_empty() {
+            true => format!("{:.2} m/s", self.desired_speed_mps),
+            false => format!("{:.2} m/s ({})", self.desired_speed_mps, each.join(", ")),
+        }
+    }
+
     /// The summary as a short table for a terminal (`slipwalk walk`, `cargo xtask demo`).
     pub fn table(&self) -> String {
         let opt = |v: Option<f64>, unit: &str| v.map_or("—".into(), |v| format!("{v:.3} {unit}"));
@@ -190,16 +206,6 @@ impl Summary {
                     s.median, s.p99, s.max
                 )
             })
-        };
-        let changes = match &self.speed_changes[..] {
-            [] => String::new(),
-            c => {
-                let each: Vec<String> = c
-                    .iter()
-                    .map(|c| format!("{:.2} from {} s", c.speed, c.time))
-                    .collect();
-                format!(" ({})", each.join(", "))
-            }
         };
         let failures = match self.hqp_failed_ticks {
             0 => String::new(),
@@ -220,9 +226,8 @@ impl Summary {
                 self.distance_m, self.steps
             ),
             format!(
-                "  speed              desired {:.2} m/s{changes}, mean {:.3} m/s, max touchdown \
-                 error {}",
-                self.desired_speed_mps,
+                "  speed              desired {}, mean {:.3} m/s, max touchdown error {}",
+                self.desired_speeds(),
                 self.mean_speed_mps,
                 opt(self.max_speed_error_mps, "m/s")
             ),

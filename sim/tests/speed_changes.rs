@@ -21,7 +21,11 @@ fn flat(changes: Vec<SpeedChange>, duration: f64) -> WalkOptions {
     }
 }
 
-/// Zero torque; remembers when it was told which speed.
+/// The joint angles of the `walk_start` keyframe (models/biped.xml), where runs start.
+const STAND: [f64; 4] = [-0.512045, 0.764686, -0.25264, 0.764686];
+
+/// Joint PD to the start pose (it stands for the second the test needs); remembers when it
+/// was told which speed.
 struct Recorder<'a> {
     time: f64,
     told: &'a mut Vec<(f64, f64)>,
@@ -30,7 +34,11 @@ struct Recorder<'a> {
 impl Walker for Recorder<'_> {
     fn step(&mut self, s: &Sensors) -> Actuation {
         self.time = s.time;
-        Actuation::default()
+        let mut a = Actuation::default();
+        for (i, t) in a.torque.iter_mut().enumerate() {
+            *t = 60.0 * (STAND[i] - s.joint_pos[i]) - 2.0 * s.joint_vel[i];
+        }
+        a
     }
 
     fn set_speed(&mut self, speed: f64) -> Result<(), String> {
@@ -51,7 +59,9 @@ impl Walker for Fixed {
 
 #[test]
 fn each_change_reaches_the_walker_on_its_tick_and_is_recorded() {
-    let options = flat(vec![change(0.01, 0.2), change(0.0301, 0.0)], 0.06);
+    // MuJoCo's time is a running sum of timesteps: the tick at 1 s reads a hair less.
+    let changes = vec![change(0.01, 0.2), change(0.0301, 0.0), change(1.0, 0.5)];
+    let options = flat(changes, 1.1);
     let mut told = Vec::new();
     let run = walk::run_with(&options, |_| {
         Ok(Recorder {
@@ -60,16 +70,10 @@ fn each_change_reaches_the_walker_on_its_tick_and_is_recorded() {
         })
     })
     .unwrap();
-    // Told before the ticks at 0.010 and 0.032 s, the first at or after each change.
-    assert_eq!(told.len(), 2, "{told:?}");
-    assert!(
-        (told[0].0 - 0.008).abs() < 1e-9 && told[0].1 == 0.2,
-        "{told:?}"
-    );
-    assert!(
-        (told[1].0 - 0.030).abs() < 1e-9 && told[1].1 == 0.0,
-        "{told:?}"
-    );
+    assert!(!run.summary.fell, "{:?}", run.summary.fall_reason);
+    // Told before the ticks at 0.010, 0.032 and 1.000 s, the first at or after each change.
+    let when: Vec<(f64, f64)> = told.iter().map(|&(t, v)| ((t * 1e3).round(), v)).collect();
+    assert_eq!(when, [(8.0, 0.2), (30.0, 0.0), (998.0, 0.5)]);
     let desired_at = |t: f64| {
         run.ticks
             .iter()
@@ -77,20 +81,13 @@ fn each_change_reaches_the_walker_on_its_tick_and_is_recorded() {
             .unwrap()
             .desired_speed
     };
-    assert_eq!(
-        [
-            desired_at(0.008),
-            desired_at(0.010),
-            desired_at(0.030),
-            desired_at(0.032)
-        ],
-        [0.3, 0.2, 0.2, 0.0]
-    );
+    let at = [0.008, 0.010, 0.030, 0.032, 0.998, 1.0].map(desired_at);
+    assert_eq!(at, [0.3, 0.2, 0.2, 0.0, 0.0, 0.5]);
     let log = walk_log::ticks_table(&run.ticks, false);
     let header: Vec<&str> = log.lines().next().unwrap().split(',').collect();
     let column = header.iter().position(|c| *c == "speed_desired").unwrap();
-    let last: Vec<&str> = log.lines().last().unwrap().split(',').collect();
-    assert_eq!(last[column], "0.000000");
+    let row_at_1_s = log.lines().find(|l| l.starts_with("1.0000,")).unwrap();
+    assert_eq!(row_at_1_s.split(',').nth(column), Some("0.500000"));
     assert_eq!(run.summary.speed_changes, options.speed_changes);
     assert_eq!(run.summary.desired_speed_mps, 0.3);
 }
@@ -109,6 +106,10 @@ fn bad_changes_are_refused() {
     );
     let late = message(&flat(vec![change(4.0, 0.1)], 4.0));
     assert!(late.contains("before the run's end (4 s)"), "{late}");
+    for time in [f64::NAN, -1.0, f64::INFINITY] {
+        let m = message(&flat(vec![change(time, 0.1), change(2.0, 0.2)], 4.0));
+        assert!(m.contains("the time must be finite and ≥ 0"), "{time}: {m}");
+    }
     for speed in [-0.1, 2.5, f64::NAN] {
         let m = message(&flat(vec![change(1.0, speed)], 4.0));
         assert!(
@@ -179,7 +180,8 @@ fn the_controller_follows_speed_changes_on_flat_ground() {
     assert!(expected < 0.1, "{expected}");
 }
 
-/// Set to 0 while walking, the robot steps in place: it goes on walking, without drifting.
+/// Set to 0 while walking, the robot steps in place: it goes on walking, without drifting
+/// (it moves less than 0.15 m over the last 4 s).
 #[test]
 fn a_speed_of_zero_while_walking_steps_in_place() {
     let options = WalkOptions {
@@ -192,6 +194,9 @@ fn a_speed_of_zero_while_walking_steps_in_place() {
     assert!(v.len() >= 14, "{v:?}");
     assert!(v.iter().all(|v| v.abs() <= 0.05), "{v:?}");
     let last = run.ticks.last().unwrap();
+    let at_8_s = run.ticks.iter().find(|t| t.time >= 8.0).unwrap();
+    let drift = last.truth.com[0] - at_8_s.truth.com[0];
+    assert!(drift.abs() < 0.15, "{drift} m");
     assert_eq!(last.status, slipwalk::Status::Walking);
     assert_eq!(last.desired_speed, 0.0);
 }
