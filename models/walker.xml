@@ -14,7 +14,8 @@
      velocity at the landing time, docs/walking.md, "Predicted foot placement"), the Table 3 gains com_kp_x com_kp_z com_kd_x com_kd_z
      swing_kp_x swing_kp_z swing_kd_x swing_kd_z posture_kp posture_kd, and the names it reads:
      joints ("hip_r knee_r hip_l knee_l"), imu_quat, imu_gyro, imu_acc, touch_r (foot_r_touch),
-     touch_l (foot_l_touch). -->
+     touch_l (foot_l_touch). The desired speed can change while the robot walks: write it to the
+     instance's plugin_state value 39 (README, "The MuJoCo plugin"). -->
 <mujoco>
   <extension>
     <plugin plugin="slipwalk.walker">

@@ -9,7 +9,7 @@
 //! `mj_forward` before `mj_step` (as `slipwalk walk` does), one physics step later in a plain
 //! `mj_step` loop (a 0.5 ms actuation latency).
 
-use slipwalk::{Actuation, Controller, Status};
+use slipwalk::{Actuation, ConfigError, Controller, Status};
 
 use crate::binding::Binding;
 use crate::measurement::CONTACT_THRESHOLD_WEIGHTS;
@@ -24,6 +24,8 @@ pub use slipwalk::io::CONTROL_PERIOD;
 #[derive(Clone)]
 pub struct Instance {
     controller: Controller,
+    /// The configured desired speed (m/s), restored by [`Instance::reset`].
+    initial_speed: f64,
     binding: Binding,
     /// Contact when touch > this (N).
     threshold: f64,
@@ -52,6 +54,7 @@ impl Instance {
     pub fn new(controller: Controller, binding: Binding, noise_seed: Option<u64>) -> Self {
         let threshold = CONTACT_THRESHOLD_WEIGHTS * binding.weight;
         let mut instance = Self {
+            initial_speed: controller.config().speed,
             controller,
             threshold,
             noise_seed,
@@ -65,15 +68,31 @@ impl Instance {
         instance
     }
 
-    /// Back to the state after [`Instance::new`]: the controller reset, zero torque, the noise
-    /// re-seeded, the next `sense` steps.
+    /// Back to the state after [`Instance::new`]: the configured speed, the controller reset,
+    /// zero torque, the noise re-seeded, the next `sense` steps.
     pub fn reset(&mut self) {
+        // Valid: `Controller::new` took it.
+        let _ = self.controller.set_speed(self.initial_speed);
         self.controller.reset();
         self.next_tick = f64::NEG_INFINITY;
         self.last = Actuation::default();
         self.noise = self
             .noise_seed
             .map(|seed| SensorNoise::new(seed, NoiseSigmas::for_weight(self.binding.weight, 1.0)));
+    }
+
+    /// The desired speed in force (m/s).
+    pub fn speed(&self) -> f64 {
+        self.controller.config().speed
+    }
+
+    /// A host's desired speed (m/s): taken if it differs from the one in force and the
+    /// controller accepts it (the gait ramps to it step by step); else nothing changes.
+    pub fn command_speed(&mut self, speed: f64) -> Result<(), ConfigError> {
+        if speed == self.speed() {
+            return Ok(());
+        }
+        self.controller.set_speed(speed)
     }
 
     /// The controller's output of its last tick (zero torque, standing, before the first).

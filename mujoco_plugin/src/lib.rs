@@ -17,6 +17,10 @@
 //!   touchdowns, phase, spring, CoM estimate and reference, foot target, timings, the last
 //!   touchdown's state and solve), laid out as [`slipwalk::packed`] says; `slipwalk walk` reads
 //!   its diagnostics from there. `reset` writes the standing state there.
+//! - One more `plugin_state` value, [`SPEED_SLOT`], is the desired speed, an input: `reset`
+//!   writes the configured one; a host writes another to change it while the robot walks, and
+//!   each `mj_forward` hands it to the controller and writes back the speed in force (a
+//!   refused value, out of [0, 2] m/s or NaN, is replaced by it, with a warning).
 //! - `mj_copyData`: the destination keeps its own instance (MuJoCo keeps `dest->plugin_data`;
 //!   its `init` made it) and `copy` overwrites it with a clone of the source's: controller
 //!   (estimator, gait phase, spring, QP state), schedule, held torque and noise generator. The
@@ -108,9 +112,22 @@ unsafe fn make_instance(m: *const mjModel, instance: c_int) -> Result<Instance, 
     Ok(Instance::new(controller, binding, config.noise))
 }
 
-/// Each instance publishes its last tick in `plugin_state` ([`slipwalk::packed`]).
+/// The `plugin_state` index (from the instance's address) of the desired speed, after the
+/// published tick.
+pub const SPEED_SLOT: usize = PACKED_LEN;
+/// `plugin_state` values per instance: the published tick ([`slipwalk::packed`]) and the
+/// desired speed.
+const NSTATE: usize = PACKED_LEN + 1;
+
+/// Each instance publishes its last tick and its desired speed in `plugin_state`.
 unsafe extern "C" fn nstate(_m: *const mjModel, _instance: c_int) -> c_int {
-    PACKED_LEN as c_int
+    NSTATE as c_int
+}
+
+/// The instance's `plugin_state` after a tick (or a reset): the tick, the speed in force.
+fn publish(i: &Instance, state: &mut [mjtNum]) {
+    state[..PACKED_LEN].copy_from_slice(&i.last().pack());
+    state[SPEED_SLOT] = i.speed();
 }
 
 unsafe extern "C" fn init(m: *const mjModel, d: *mut mjData, instance: c_int) -> c_int {
@@ -188,9 +205,8 @@ unsafe extern "C" fn reset(
         if let Some(i) = unsafe { (plugin_data as *mut Instance).as_mut() } {
             i.reset();
             if !state.is_null() {
-                // SAFETY: MuJoCo passes this instance's PACKED_LEN state values.
-                let state = unsafe { std::slice::from_raw_parts_mut(state, PACKED_LEN) };
-                state.copy_from_slice(&i.last().pack());
+                // SAFETY: MuJoCo passes this instance's NSTATE state values.
+                publish(i, unsafe { std::slice::from_raw_parts_mut(state, NSTATE) });
             }
         }
     })
@@ -209,6 +225,15 @@ unsafe extern "C" fn compute(
                 return;
             };
             if capability == mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int {
+                let adr = *(*m).plugin_stateadr.add(instance as usize) as usize;
+                let wanted = *(*d).plugin_state.add(adr + SPEED_SLOT);
+                if let Err(e) = i.command_speed(wanted) {
+                    warn(&format!(
+                        "slipwalk.walker: plugin_state speed {wanted} refused ({e}): the speed \
+                         stays {}",
+                        i.speed()
+                    ));
+                }
                 match i.sense(&*m, &*d) {
                     Some(Notice::Rewound(from)) => warn(&format!(
                         "slipwalk.walker: the time went back from {from} s to {} s: the \
@@ -226,10 +251,11 @@ unsafe extern "C" fn compute(
                     )),
                     None => {}
                 }
-                let adr = *(*m).plugin_stateadr.add(instance as usize) as usize;
-                // SAFETY: the instance owns PACKED_LEN values from its state address.
-                std::slice::from_raw_parts_mut((*d).plugin_state.add(adr), PACKED_LEN)
-                    .copy_from_slice(&i.last().pack());
+                // SAFETY: the instance owns NSTATE values from its state address.
+                publish(
+                    i,
+                    std::slice::from_raw_parts_mut((*d).plugin_state.add(adr), NSTATE),
+                );
             } else if capability == mjtPluginCapabilityBit::mjPLUGIN_ACTUATOR as c_int {
                 i.actuate(&*m, &mut *d);
             }

@@ -68,6 +68,14 @@ impl PluginActuators {
         Actuation::unpack(state)
     }
 
+    /// Set the instance's desired speed (m/s): its `plugin_state` value after the published
+    /// tick, which the next `mj_forward` hands to the controller.
+    pub fn set_speed<M: ModelType>(&self, data: &mut MjData<M>, speed: f64) {
+        if let Some(slot) = data.plugin_state_mut().get_mut(self.state + PACKED_LEN) {
+            *slot = speed;
+        }
+    }
+
     /// The joint torques the plugin writes (after `mj_fwdActuation`).
     pub fn read<M: ModelType>(&self, data: &MjData<M>) -> [f64; 4] {
         let f = data.actuator_force();

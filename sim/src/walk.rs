@@ -369,11 +369,6 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
     let qp = plugin_config(model, "qp");
     let placement = plugin_config(model, "placement");
     let robot = plugin_config(model, "robot");
-    if !options.speed_changes.is_empty() {
-        return Err(WalkError::Options(
-            "--speed-change needs --inprocess: the plugin's speed is fixed by its <config>".into(),
-        ));
-    }
     let mismatch = if plugin.speed != options.speed {
         Some(format!(
             "--speed {} but the plugin's speed is {}",
@@ -463,13 +458,14 @@ enum Drive<W> {
 }
 
 impl<W: Walker> Drive<W> {
-    fn set_speed(&mut self, speed: f64) -> Result<(), WalkError> {
+    /// A new desired speed, for the walker's next tick.
+    fn set_speed(&mut self, data: &mut MjData<&MjModel>, speed: f64) -> Result<(), WalkError> {
         match self {
             Self::InProcess { walker, .. } => walker.set_speed(speed).map_err(WalkError::Walker),
-            Self::Plugin(_) => Err(WalkError::Options(
-                "--speed-change needs --inprocess: the plugin's speed is fixed by its <config>"
-                    .into(),
-            )),
+            Self::Plugin(plugin) => {
+                plugin.set_speed(data, speed);
+                Ok(())
+            }
         }
     }
 
@@ -559,7 +555,7 @@ where
     for k in 0..n_ticks {
         let desired = speed_change::desired_at(options.speed, &options.speed_changes, data.time());
         if desired != desired_speed {
-            drive.set_speed(desired)?;
+            drive.set_speed(&mut data, desired)?;
             desired_speed = desired;
         }
         data.forward();

@@ -1,17 +1,44 @@
 //! Issue 6: `slipwalk walk` through the `slipwalk.walker` MuJoCo plugin (libslipwalk_mujoco.so,
 //! built by `cargo build --release -p slipwalk-mujoco`; `cargo xtask test` does it first) and
 //! through the in-process controller give the same trajectory on flat ground, and the plugin
-//! hands the runner the same diagnostics (published in `plugin_state`).
+//! hands the runner the same diagnostics (published in `plugin_state`), with a speed change
+//! too (the plugin takes it in its `plugin_state` speed value).
 
 use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::scene::{self, Scene};
-use slipwalk_sim::walk::{self, Driver, WalkOptions};
+use slipwalk_sim::speed_change::SpeedChange;
+use slipwalk_sim::walk::{self, Driver, WalkOptions, WalkRun};
 use slipwalk_tests::models_dir;
 
 #[test]
 fn plugin_and_inprocess_trajectories_agree_on_flat_for_5_s() {
     let flat = scene::resolve("flat").unwrap();
-    assert_plugin_matches_inprocess(flat, PlacementVelocity::Measured, 5.0);
+    assert_plugin_matches_inprocess(flat, PlacementVelocity::Measured, 5.0, &[]);
+}
+
+/// A speed change reaches the plugin's controller on the tick it reaches the in-process one.
+#[test]
+fn plugin_and_inprocess_agree_through_speed_changes() {
+    let flat = scene::resolve("flat").unwrap();
+    let changes = [
+        SpeedChange {
+            time: 1.5,
+            speed: 0.1,
+        },
+        SpeedChange {
+            time: 3.0,
+            speed: 0.4,
+        },
+    ];
+    let run = assert_plugin_matches_inprocess(flat, PlacementVelocity::Measured, 4.5, &changes);
+    let speeds: Vec<f64> = run.steps.iter().map(|s| s.desired_speed).collect();
+    assert!(
+        speeds.contains(&0.1) && speeds.last() == Some(&0.4),
+        "{speeds:?}"
+    );
+    // The gait ramped its commanded speed down and up again: the touchdowns show it.
+    let slowest = run.steps.iter().map(|s| s.com_vel[0]).fold(1.0, f64::min);
+    assert!(slowest < 0.2, "{slowest}");
 }
 
 /// The plugin's `<config key="placement" value="predicted"/>` is the in-process
@@ -34,16 +61,22 @@ fn plugin_and_inprocess_agree_with_the_predicted_placement() {
     let path = dir.join("scene.xml");
     std::fs::write(&path, scene).unwrap();
     let scene = scene::resolve(path.to_str().unwrap()).unwrap();
-    assert_plugin_matches_inprocess(scene, PlacementVelocity::Predicted, 3.0);
+    assert_plugin_matches_inprocess(scene, PlacementVelocity::Predicted, 3.0, &[]);
 }
 
 /// Both drivers walk `scene` for `duration` s: the same true state and torques to 1e-9, and the
-/// same diagnostics.
-fn assert_plugin_matches_inprocess(scene: Scene, placement: PlacementVelocity, duration: f64) {
+/// same diagnostics. Returns the plugin's run.
+fn assert_plugin_matches_inprocess(
+    scene: Scene,
+    placement: PlacementVelocity,
+    duration: f64,
+    changes: &[SpeedChange],
+) -> WalkRun {
     let options = |driver| WalkOptions {
         driver,
         duration,
         placement,
+        speed_changes: changes.to_vec(),
         ..WalkOptions::new(scene.clone())
     };
     let plugin = walk::run(&options(Driver::Plugin)).unwrap();
@@ -106,6 +139,7 @@ fn assert_plugin_matches_inprocess(scene: Scene, placement: PlacementVelocity, d
         "{:?}",
         end.hip
     );
+    plugin
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! `--speed-change T,V` (`WalkOptions::speed_changes`): the runner hands each change to the
 //! walker on the first tick at or after its time, records the desired speed in force, judges
-//! touchdowns against it, and the controller follows it in MuJoCo.
+//! touchdowns against it, and the controller follows it in MuJoCo (through the plugin as well:
+//! plugin_vs_inprocess.rs).
 
 use slipwalk::{Actuation, Sensors};
 use slipwalk_sim::scene;
@@ -119,16 +120,6 @@ fn bad_changes_are_refused() {
     }
     let refused = message(&flat(vec![change(0.01, 0.2)], 0.1));
     assert!(refused.contains("takes no speed change"), "{refused}");
-    let plugin = walk::run(&WalkOptions {
-        driver: Driver::Plugin,
-        ..flat(vec![change(1.0, 0.2)], 2.0)
-    })
-    .unwrap_err()
-    .to_string();
-    assert!(
-        plugin.contains("--speed-change needs --inprocess"),
-        "{plugin}"
-    );
 }
 
 /// Touchdowns of `run` from `from` s to `to` s: their true CoM v_x.

@@ -300,11 +300,13 @@ def test_two_robots_walk_independently():
 # slipwalk::packed's layout of the diagnostics each instance publishes in plugin_state.
 STATUS, STEP, STANCE, SPRING, COM_ESTIMATE = 0, 5, 6, slice(8, 12), slice(12, 16)
 HQP_FAILED_LEVELS, PACKED_LEN = 38, 39
+# After them, the desired speed: an input the host may write.
+SPEED = PACKED_LEN
 
 
 def test_diagnostics_are_published_in_plugin_state():
     m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
-    assert m.npluginstate == PACKED_LEN and m.plugin_stateadr[0] == 0
+    assert m.npluginstate == PACKED_LEN + 1 and m.plugin_stateadr[0] == 0
     d = start(m)
     mujoco.mj_forward(m, d)
     assert d.plugin_state[STATUS] == 0 and d.plugin_state[STEP] == 0  # standing
@@ -324,3 +326,37 @@ def test_diagnostics_are_published_in_plugin_state():
     # Reset writes the standing state.
     mujoco.mj_resetData(m, d)
     assert d.plugin_state[STATUS] == 0 and d.plugin_state[STEP] == 0
+
+
+def test_the_desired_speed_is_commanded_through_plugin_state():
+    """0.3 m/s as configured; 0.1 written at 6 s; a refused 5 m/s written back with a warning;
+    mj_resetData restores the configured speed."""
+    m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
+    d = start(m)
+    assert d.plugin_state[SPEED] == 0.3  # reset wrote the configured speed
+
+    def hip_speed(t0, t1):
+        walk_to(m, d, t0)
+        x0 = d.qpos[0]
+        walk_to(m, d, t1)
+        return (d.qpos[0] - x0) / (t1 - t0)
+
+    assert hip_speed(4.0, 6.0) == pytest.approx(0.3, abs=0.03)
+    d.plugin_state[SPEED] = 0.1
+    assert hip_speed(10.0, 12.0) == pytest.approx(0.1, abs=0.05)
+    assert d.plugin_state[SPEED] == 0.1
+    warnings = []
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(warnings.append)
+    try:
+        d.plugin_state[SPEED] = 5.0
+        mujoco.mj_step(m, d)
+        mujoco.mj_step(m, d)
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    assert d.plugin_state[SPEED] == 0.1
+    assert len(warnings) == 1 and "speed 5 refused" in warnings[0], warnings
+    assert d.qpos[1] > 0.3  # still walking upright
+    mujoco.mj_resetDataKeyframe(m, d, m.key("walk_start").id)
+    assert d.plugin_state[SPEED] == 0.3
+    assert hip_speed(4.0, 6.0) == pytest.approx(0.3, abs=0.03)
