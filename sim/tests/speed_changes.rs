@@ -22,9 +22,6 @@ fn flat(changes: Vec<SpeedChange>, duration: f64) -> WalkOptions {
     }
 }
 
-/// The joint angles of the `walk_start` keyframe (models/biped.xml), where runs start.
-const STAND: [f64; 4] = [-0.512045, 0.764686, -0.25264, 0.764686];
-
 /// Joint PD to the start pose (it stands for the second the test needs); remembers when it
 /// was told which speed.
 struct Recorder<'a> {
@@ -35,11 +32,7 @@ struct Recorder<'a> {
 impl Walker for Recorder<'_> {
     fn step(&mut self, s: &Sensors) -> Actuation {
         self.time = s.time;
-        let mut a = Actuation::default();
-        for (i, t) in a.torque.iter_mut().enumerate() {
-            *t = 60.0 * (STAND[i] - s.joint_pos[i]) - 2.0 * s.joint_vel[i];
-        }
-        a
+        slipwalk_tests::hold_stand(s)
     }
 
     fn set_speed(&mut self, speed: f64) -> Result<(), String> {

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use slipwalk::placement_velocity::PlacementVelocity;
-use slipwalk::{Actuation, Sensors, Status};
+use slipwalk::{Actuation, Sensors};
 use slipwalk_sim::push::Push;
 use slipwalk_sim::scene::{self, Scene};
 use slipwalk_sim::sensor_map::{self, JOINTS, SensorMap};
@@ -53,17 +53,9 @@ impl Walker for Limp {
 /// Joint-space PD to the stand keyframe (a fixture for I/O tests; it does not balance).
 struct HoldStand;
 
-/// The joint angles of the `walk_start` keyframe (models/biped.xml), where runs start.
-const STAND: [f64; 4] = [-0.512045, 0.764686, -0.25264, 0.764686];
-
 impl Walker for HoldStand {
     fn step(&mut self, s: &Sensors) -> Actuation {
-        let mut a = Actuation::default();
-        for (i, t) in a.torque.iter_mut().enumerate() {
-            *t = 60.0 * (STAND[i] - s.joint_pos[i]) - 2.0 * s.joint_vel[i];
-        }
-        a.status = Status::Standing;
-        a
+        slipwalk_tests::hold_stand(s)
     }
 }
 

@@ -46,3 +46,17 @@ impl Rng {
         lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
     }
 }
+
+/// The joint angles of the `walk_start` keyframe (models/biped.xml), where runs start.
+pub const STAND: [f64; 4] = [-0.512045, 0.764686, -0.25264, 0.764686];
+
+/// Joint-space PD to [`STAND`]: a fixture that holds the start pose for I/O tests (status
+/// standing); it does not balance.
+pub fn hold_stand(s: &slipwalk::Sensors) -> slipwalk::Actuation {
+    let mut a = slipwalk::Actuation::default();
+    for (i, t) in a.torque.iter_mut().enumerate() {
+        *t = 60.0 * (STAND[i] - s.joint_pos[i]) - 2.0 * s.joint_vel[i];
+    }
+    a.status = slipwalk::Status::Standing;
+    a
+}
