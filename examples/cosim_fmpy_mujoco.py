@@ -26,6 +26,7 @@ import argparse
 import math
 import shutil
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -138,8 +139,11 @@ class Run:
         return self.com[-1][0] - self.com[0][0] if self.com else 0.0
 
 
-def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float | None = None) -> Run:
-    """Co-simulate `duration` s of the controller FMU on the MuJoCo `scene`."""
+def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float | None = None,
+        speed_changes: Sequence[tuple[float, float]] = ()) -> Run:
+    """Co-simulate `duration` s of the controller FMU on the MuJoCo `scene`. `speed_changes`:
+    (time s, speed m/s) in order of time; each sets the tunable `speed` before the first step
+    that starts at or after its time (within 1 µs), as `slipwalk walk --speed-change` does."""
     description = read_model_description(str(fmu_path))
     vr = {v.name: v.valueReference for v in description.modelVariables}
     inputs = [vr[f"{j}_angle"] for j in JOINTS] + [vr[f"{j}_rate"] for j in JOINTS]
@@ -177,7 +181,10 @@ def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float
         fmu.enterInitializationMode()
         fmu.exitInitializationMode()
         t = 0.0
+        pending = list(speed_changes)
         for _ in range(round(duration / CONTROL_PERIOD)):
+            while pending and pending[0][0] <= data.time + 1e-6:
+                fmu.setReal([vr["speed"]], [pending.pop(0)[1]])
             mujoco.mj_forward(model, data)
             real, contact = sensors.read(data)
             fmu.setReal(inputs, real)
@@ -214,17 +221,29 @@ def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float
     return out
 
 
+def speed_change(text: str) -> tuple[float, float]:
+    """`--speed-change T,SPEED_MPS`."""
+    try:
+        time, speed = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected T,SPEED_MPS, got {text!r}") from None
+    return time, speed
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--scene", type=Path, default=ROOT / "models" / "plant" / "flat.xml")
     p.add_argument("--duration", type=float, default=20.0)
     p.add_argument("--fmu", type=Path, default=DEFAULT_FMU)
     p.add_argument("--speed", type=float, default=None, help="desired speed (m/s)")
+    p.add_argument("--speed-change", action="append", default=[], metavar="T,SPEED_MPS",
+                   type=speed_change,
+                   help="set the tunable speed at T s (repeatable, in order of time)")
     a = p.parse_args()
     if not a.fmu.exists():
         print(f"{a.fmu} not found: run `cargo xtask fmu` first", file=sys.stderr)
         return 1
-    r = run(a.scene, a.duration, a.fmu, a.speed)
+    r = run(a.scene, a.duration, a.fmu, a.speed, a.speed_change)
     end = r.t[-1] if r.t else 0.0
     if r.fall:
         print(f"fell ({r.fall}) at {r.fall_time:.3f} s after {r.distance:.3f} m")

@@ -152,16 +152,22 @@ def test_cosimulation_walks_20_s_without_falling(fmu_path, cosim, scene):
     assert r.distance > 0.5 * 0.3 * 20.0, r.distance
 
 
-def test_cosimulation_matches_slipwalk_walk_for_2_s(fmu_path, cosim, tmp_path):
+@pytest.mark.parametrize("duration, changes", [(2.0, []), (4.0, [(1.5, 0.1), (3.0, 0.4)])])
+def test_cosimulation_matches_slipwalk_walk(fmu_path, cosim, tmp_path, duration, changes):
+    """The same ticks as `slipwalk walk --inprocess`, with the tunable speed changed between
+    steps as `--speed-change` changes it."""
     if not SLIPWALK.exists():
         pytest.fail(f"{SLIPWALK} is missing: cargo build --release -p slipwalk-sim")
-    subprocess.run([str(SLIPWALK), "walk", "--inprocess", "--scene", "flat", "--duration", "2",
-                    "--ground-truth", "--out", str(tmp_path)], check=True, cwd=ROOT,
-                   capture_output=True)
+    flags = [a for t, v in changes for a in ("--speed-change", f"{t},{v}")]
+    subprocess.run([str(SLIPWALK), "walk", "--inprocess", "--scene", "flat", "--duration",
+                    str(duration), "--ground-truth", "--out", str(tmp_path), *flags], check=True,
+                   cwd=ROOT, capture_output=True)
     with open(tmp_path / "log.csv") as f:
         rows = list(csv.DictReader(f))
-    r = cosim.run(SCENES / "flat.xml", 2.0, fmu_path)
-    assert len(rows) == len(r.t) == 1000
+    r = cosim.run(SCENES / "flat.xml", duration, fmu_path, speed_changes=changes)
+    assert len(rows) == len(r.t) == round(duration / 0.002)
+    speeds = {float(row["speed_desired"]) for row in rows}
+    assert speeds == {0.3, *(v for _, v in changes)}, speeds
     # log.csv prints 6 decimals (±5e-7), so 1e-6 leaves at most 5e-7 of actual difference.
     worst = 0.0
     for k, row in enumerate(rows):
