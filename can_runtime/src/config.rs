@@ -148,6 +148,19 @@ pub struct SwitchConfig {
     pub left: Bit,
 }
 
+/// The optional speed-command frame: the desired speed as a signed 16-bit field, sent by an
+/// operator's joystick or a supervisor at any rate; each cycle takes the latest value.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpeedCommandConfig {
+    /// 11-bit CAN id.
+    pub id: u16,
+    #[serde(default)]
+    pub big_endian: bool,
+    /// Desired speed (m/s).
+    pub speed: Field,
+}
+
 /// Which controller preset and speed.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -178,6 +191,8 @@ pub struct RobotConfig {
     pub imu: ImuConfig,
     pub switches: SwitchConfig,
     #[serde(default)]
+    pub speed_command: Option<SpeedCommandConfig>,
+    #[serde(default)]
     pub controller: ControllerConfig,
 }
 
@@ -201,12 +216,11 @@ fn check(ok: bool, message: impl FnOnce() -> String) -> Result<(), ConfigError> 
     }
 }
 
+/// `name` is the field's key, e.g. `imu.pitch`.
 fn check_field(name: &str, f: &Field) -> Result<(), ConfigError> {
-    check(f.offset <= 6, || {
-        format!("imu.{name}.offset {} > 6", f.offset)
-    })?;
+    check(f.offset <= 6, || format!("{name}.offset {} > 6", f.offset))?;
     check(f.scale.is_finite() && f.scale != 0.0, || {
-        format!("imu.{name}.scale must be finite and non-zero")
+        format!("{name}.scale must be finite and non-zero")
     })
 }
 
@@ -317,10 +331,13 @@ impl RobotConfig {
                 check(a.node != c.node, || format!("node {} used twice", a.node))?;
             }
         }
-        check_field("pitch", &self.imu.pitch)?;
-        check_field("pitch_rate", &self.imu.pitch_rate)?;
-        check_field("accel_x", &self.imu.accel_x)?;
-        check_field("accel_z", &self.imu.accel_z)?;
+        check_field("imu.pitch", &self.imu.pitch)?;
+        check_field("imu.pitch_rate", &self.imu.pitch_rate)?;
+        check_field("imu.accel_x", &self.imu.accel_x)?;
+        check_field("imu.accel_z", &self.imu.accel_z)?;
+        if let Some(c) = &self.speed_command {
+            check_field("speed_command.speed", &c.speed)?;
+        }
         let s = &self.switches;
         check(s.right.byte < 8 && s.left.byte < 8, || {
             "switches.*.byte must be < 8".into()
@@ -332,7 +349,11 @@ impl RobotConfig {
             s.right.byte != s.left.byte || s.right.mask & s.left.mask == 0,
             || "switches.right and switches.left read the same bit".into(),
         )?;
-        let mut ids = vec![self.imu.id, s.id];
+        let ours: Vec<u16> = [self.imu.id, s.id]
+            .into_iter()
+            .chain(self.speed_command.map(|c| c.id))
+            .collect();
+        let mut ids = ours.clone();
         for d in &self.drive {
             for base in [
                 crate::cob::EMCY,
@@ -345,13 +366,14 @@ impl RobotConfig {
                 ids.push(base + u16::from(d.node));
             }
         }
-        check(self.imu.id <= 0x7FF && s.id <= 0x7FF, || {
-            "imu.id and switches.id must be 11-bit".into()
+        check(ours.iter().all(|&id| id <= 0x7FF), || {
+            "imu.id, switches.id and speed_command.id must be 11-bit".into()
         })?;
-        check(self.imu.id != s.id, || "imu.id equals switches.id".into())?;
-        for id in [self.imu.id, s.id] {
+        for &id in &ours {
             check(ids.iter().filter(|&&x| x == id).count() == 1, || {
-                format!("CAN id 0x{id:03X} collides with a drive's COB-ID")
+                format!(
+                    "CAN id 0x{id:03X} is used twice (the sensor frames, the speed command and the drives' COB-IDs)"
+                )
             })?;
             check(id != crate::cob::SYNC && id != crate::cob::NMT, || {
                 format!("CAN id 0x{id:03X} is reserved (NMT/SYNC)")
@@ -437,5 +459,33 @@ mod tests {
         assert!(e.contains("same bit"), "{e}");
         let e = with(&|c| c.controller.speed = 99.0);
         assert!(e.starts_with("controller.speed: must be in [0, 2]"), "{e}");
+    }
+
+    #[test]
+    fn the_speed_command_frame_is_optional_and_checked() {
+        let c = RobotConfig::parse(&example()).unwrap();
+        assert_eq!(c.speed_command.map(|s| s.id), Some(0x0F2));
+        let text = example();
+        let (from, to) = (text.find("[speed_command]"), text.find("[controller]"));
+        let without = format!("{}{}", &text[..from.unwrap()], &text[to.unwrap()..]);
+        assert_eq!(RobotConfig::parse(&without).unwrap().speed_command, None);
+        let with = |f: &dyn Fn(&mut SpeedCommandConfig)| {
+            let mut c = c.clone();
+            f(c.speed_command.as_mut().unwrap());
+            c.validate().unwrap_err().0
+        };
+        for id in [0x0F0, 0x0F1, 0x181, 0x601] {
+            let e = with(&|s| s.id = id);
+            assert!(
+                e.contains(&format!("CAN id 0x{id:03X} is used twice")),
+                "{e}"
+            );
+        }
+        assert!(with(&|s| s.id = 0x080).contains("reserved"));
+        assert!(with(&|s| s.id = 0x800).contains("must be 11-bit"));
+        let e = with(&|s| s.speed.scale = 0.0);
+        assert!(e.contains("speed_command.speed.scale"), "{e}");
+        let e = with(&|s| s.speed.offset = 7);
+        assert!(e.contains("speed_command.speed.offset 7 > 6"), "{e}");
     }
 }

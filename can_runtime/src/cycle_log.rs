@@ -8,7 +8,7 @@ use std::path::Path;
 /// Header of the CSV.
 pub const HEADER: &str = "cycle,time,late_us,work_us,status,q_hip_r,q_knee_r,q_hip_l,q_knee_l,\
 dq_hip_r,dq_knee_r,dq_hip_l,dq_knee_l,pitch,pitch_rate,accel_x,accel_z,contact_r,contact_l,\
-tau_hip_r,tau_knee_r,tau_hip_l,tau_knee_l,pm_hip_r,pm_knee_r,pm_hip_l,pm_knee_l,hqp_failed_levels\n";
+tau_hip_r,tau_knee_r,tau_hip_l,tau_knee_l,pm_hip_r,pm_knee_r,pm_hip_l,pm_knee_l,hqp_failed_levels,speed\n";
 
 pub struct CycleLog(BufWriter<File>);
 
@@ -50,7 +50,7 @@ impl CycleLog {
         for p in &r.permille {
             write!(o, ",{p}")?;
         }
-        writeln!(o, ",{}", r.hqp_failed_levels)
+        writeln!(o, ",{},{:.3}", r.hqp_failed_levels, r.speed)
     }
 
     pub fn flush(&mut self) -> io::Result<()> {
@@ -69,6 +69,7 @@ mod tests {
         log.row(&CycleRecord {
             cycle: 7,
             hqp_failed_levels: 0b101,
+            speed: 0.25,
             ..CycleRecord::default()
         })
         .unwrap();
@@ -81,5 +82,6 @@ mod tests {
         let at = |name: &str| lines[1][lines[0].iter().position(|c| *c == name).unwrap()];
         assert_eq!(at("cycle"), "7");
         assert_eq!(at("hqp_failed_levels"), "5");
+        assert_eq!(at("speed"), "0.250");
     }
 }

@@ -136,6 +136,14 @@ fn run(cli: Cli) -> Result<(), String> {
                     report.hqp_failed_cycles
                 );
             }
+            if report.refused_speed_commands > 0 {
+                eprintln!(
+                    "slipwalk-can: {} speed commands were refused (outside [0, {}] m/s) and \
+                     ignored",
+                    report.refused_speed_commands,
+                    slipwalk::Config::MAX_SPEED
+                );
+            }
             if report.reason.is_fault() && report.reason != slipwalk_can::StopReason::Interrupted {
                 return Err(report.reason.to_string());
             }

@@ -48,6 +48,8 @@ pub struct Master<B: Bus, C: Clock> {
     pub imu_fresh: bool,
     pub contact: [bool; 2],
     pub switches_fresh: bool,
+    /// The latest speed command (m/s) not yet taken by the loop.
+    pub speed_command: Option<f64>,
     sdo: Option<(u8, Response)>,
     /// The first fault the dispatcher saw.
     pub fault: Option<StopReason>,
@@ -80,6 +82,7 @@ impl<B: Bus, C: Clock> Master<B, C> {
             imu_fresh: false,
             contact: [false; 2],
             switches_fresh: false,
+            speed_command: None,
             sdo: None,
             fault: None,
         }
@@ -165,6 +168,12 @@ impl<B: Bus, C: Clock> Master<B, C> {
             if let Some(c) = self.config.switches.decode(data) {
                 self.contact = c;
                 self.switches_fresh = true;
+            }
+            return;
+        }
+        if let Some(command) = self.config.speed_command.filter(|c| c.id == id) {
+            if let Some(speed) = command.decode(data) {
+                self.speed_command = Some(speed);
             }
             return;
         }

@@ -2,6 +2,8 @@
 //! SYNCs the log holds the TPDOs, IMU and switch frames the drives sent on the first SYNC and
 //! the RPDOs the master answered with; each complete cycle is fed to a fresh controller with
 //! the recorded drives' scaling, and its target torques are compared with the recorded ones.
+//! A speed command logged in a cycle (the master logs frames as it drains them, so one is
+//! logged in the cycle that took it) is handed to the controller before that cycle's step.
 
 use crate::cia402::controlword;
 use crate::cob;
@@ -30,6 +32,7 @@ struct Cycle {
     feedback: [Option<Feedback>; 4],
     imu: Option<[u8; 8]>,
     switches: Option<[u8; 8]>,
+    speed: Option<f64>,
     recorded: [Option<Command>; 4],
 }
 
@@ -85,6 +88,10 @@ pub fn replay(config: &RobotConfig, log: &Path) -> Result<ReplayReport, String> 
             s.joint_pos[i] = sc.angle(f.position);
             s.joint_vel[i] = sc.rate(f.velocity);
         }
+        if let Some(speed) = c.speed {
+            // A refused speed changes nothing, in the run and here.
+            let _ = controller.set_speed(speed);
+        }
         let out = controller.step(&s);
         report.cycles += 1;
         let mut differs = false;
@@ -126,6 +133,8 @@ pub fn replay(config: &RobotConfig, log: &Path) -> Result<ReplayReport, String> 
             c.imu = Some(copy(data));
         } else if id == config.switches.id {
             c.switches = Some(copy(data));
+        } else if let Some(command) = config.speed_command.filter(|s| s.id == id) {
+            c.speed = command.decode(data).or(c.speed);
         } else {
             let (function, node) = cob::split(id);
             if let Some(i) = nodes.iter().position(|&n| n == node) {

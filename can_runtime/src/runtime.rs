@@ -29,6 +29,8 @@ pub struct CycleRecord {
     pub status: Status,
     /// The whole-body QP's levels that failed this cycle, as bits (`Diagnostics`); 0 normally.
     pub hqp_failed_levels: u32,
+    /// The desired speed in force (m/s): `controller.speed`, or the last speed command taken.
+    pub speed: f64,
 }
 
 /// How a run ended.
@@ -39,6 +41,8 @@ pub struct RunReport {
     pub stats: CycleStats,
     /// Cycles on which a level of the whole-body QP failed (its task went untracked).
     pub hqp_failed_cycles: u64,
+    /// Speed commands the controller refused (outside its range), each ignored.
+    pub refused_speed_commands: u64,
 }
 
 /// The loop around a controller.
@@ -52,6 +56,7 @@ pub struct Runtime<B: Bus, C: Clock> {
     cycle: u64,
     stats: CycleStats,
     hqp_failed_cycles: u64,
+    refused_speed_commands: u64,
 }
 
 impl<B: Bus, C: Clock> Runtime<B, C> {
@@ -65,6 +70,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             cycle: 0,
             stats: CycleStats::default(),
             hqp_failed_cycles: 0,
+            refused_speed_commands: 0,
         }
     }
 
@@ -99,6 +105,11 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         (!m.switches_fresh).then_some(StopReason::StaleSwitches { cycle })
     }
 
+    /// Speed commands refused since [`Runtime::start_cycles`].
+    pub fn refused_speed_commands(&self) -> u64 {
+        self.refused_speed_commands
+    }
+
     /// The first deadline one period from now; statistics cleared.
     pub fn start_cycles(&mut self) {
         let period = u64::from(self.master.config.bus.period_us) * 1000;
@@ -106,6 +117,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         self.cycle = 0;
         self.stats = CycleStats::default();
         self.hqp_failed_cycles = 0;
+        self.refused_speed_commands = 0;
     }
 
     /// One cycle (module docs); `Err` is why the loop must enter the safe state. Allocates
@@ -135,6 +147,10 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         if stop.load(Ordering::Relaxed) {
             return Err(StopReason::Interrupted);
         }
+        if let Some(speed) = self.master.speed_command.take() {
+            let refused = self.controller.set_speed(speed).is_err();
+            self.refused_speed_commands += u64::from(refused);
+        }
         let time = (deadline - self.schedule.t0) as f64 * 1e-9;
         let sensors = self.sensors(time);
         let out = self.controller.step(&sensors);
@@ -160,6 +176,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             permille,
             status: out.status,
             hqp_failed_levels: out.diagnostics.hqp_failed_levels,
+            speed: self.controller.config().speed,
         };
         self.hqp_failed_cycles += u64::from(out.diagnostics.hqp_failed_levels != 0);
         if let Some(csv) = self.csv.as_mut() {
@@ -199,6 +216,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             cycles,
             stats: self.stats.clone(),
             hqp_failed_cycles: self.hqp_failed_cycles,
+            refused_speed_commands: self.refused_speed_commands,
         }
     }
 }

@@ -1,7 +1,8 @@
-//! The IMU and foot-switch frames (layout in [`crate::config::ImuConfig`] /
-//! [`crate::config::SwitchConfig`]; README "CAN runtime" documents the default layout).
+//! The IMU and foot-switch frames and the optional speed command (layout in
+//! [`crate::config::ImuConfig`] / [`crate::config::SwitchConfig`] /
+//! [`crate::config::SpeedCommandConfig`]; README "CAN runtime" documents the default layout).
 
-use crate::config::{Bit, Field, ImuConfig, SwitchConfig};
+use crate::config::{Bit, Field, ImuConfig, SpeedCommandConfig, SwitchConfig};
 
 /// One IMU reading.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -64,6 +65,25 @@ impl ImuConfig {
             .map(|f| usize::from(f.offset) + 2)
             .max()
             .unwrap_or(8)
+    }
+}
+
+impl SpeedCommandConfig {
+    /// Decode the desired speed (m/s); `None` if the field lies beyond the frame.
+    pub fn decode(&self, data: &[u8]) -> Option<f64> {
+        raw(data, &self.speed, self.big_endian).map(|r| f64::from(r) * self.speed.scale)
+    }
+
+    /// Encode a speed (a sender's side); it saturates at the i16 range.
+    pub fn encode(&self, speed: f64) -> [u8; 8] {
+        let mut d = [0; 8];
+        put(&mut d, &self.speed, self.big_endian, speed);
+        d
+    }
+
+    /// Frame length: up to the field's last byte.
+    pub fn frame_len(&self) -> usize {
+        usize::from(self.speed.offset) + 2
     }
 }
 

@@ -174,11 +174,14 @@ fn a_replay_of_a_candump_log_reproduces_the_recorded_torques() {
     let path = dir.join("run.log");
     let log = CandumpLog::create(&path, "emu0").unwrap();
     let mut rt = runtime(Faults::default(), Some(log));
-    let report = rt.run(300, &AtomicBool::new(false));
+    // Speed commands mid-walk, and one the controller refuses: the replay takes them too.
+    rt.master.clock_mut().emulator.operator = vec![(600, 0.1), (900, 9.0), (1000, 0.5)];
+    let report = rt.run(1500, &AtomicBool::new(false));
     assert_eq!(report.reason, StopReason::Finished, "{}", report.reason);
+    assert_eq!((rt.last.speed, report.refused_speed_commands), (0.5, 1));
     drop(rt);
     let r = replay::replay(&support::config(), &path).unwrap();
-    assert_eq!(r.cycles, 300);
+    assert_eq!(r.cycles, 1500);
     assert_eq!(r.max_permille_diff, 0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -197,6 +200,33 @@ fn the_robot_walks_10_s_at_0_3_m_s_over_can() {
     assert_eq!(report.hqp_failed_cycles, 0);
     assert!(height > 0.35, "{height}");
     assert!(walked > 0.3 * 10.0 * 0.7, "{walked}");
+}
+
+/// An operator's speed commands over CAN: 0.1 m/s after 3 s, then a refused 5 m/s. The robot
+/// slows to 0.1 m/s and keeps it; the refused command is counted and changes nothing.
+#[test]
+fn speed_commands_over_can_change_the_walking_speed() {
+    let mut rt = runtime(Faults::default(), None);
+    rt.master.clock_mut().emulator.operator = vec![(1500, 0.1), (2600, 5.0)];
+    let stop = AtomicBool::new(false);
+    rt.start_cycles();
+    // (cycle, speed in force) before and after each command, and the distance walked.
+    let (mut speeds, mut walked) = (Vec::new(), Vec::new());
+    for k in 0..4500 {
+        rt.cycle(&stop).expect("a cycle");
+        if [1400, 1600, 2700].contains(&k) {
+            speeds.push(rt.last.speed);
+        }
+        if k == 2499 || k == 4499 {
+            walked.push(rt.master.clock_mut().emulator.pose().1);
+        }
+    }
+    assert_eq!(speeds, [0.3, 0.1, 0.1]);
+    let speed = (walked[1] - walked[0]) / 4.0;
+    eprintln!("speed command over CAN: {speed:.3} m/s over the last 4 s");
+    assert!((speed - 0.1).abs() < 0.05, "{speed} m/s over the last 4 s");
+    assert!(rt.master.clock_mut().emulator.operator.is_empty());
+    assert_eq!(rt.refused_speed_commands(), 1);
 }
 
 /// With `--features vcan`: the same start-up and 1 s of cycles over the kernel's vcan0, the

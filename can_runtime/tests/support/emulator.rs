@@ -82,6 +82,10 @@ pub struct Emulator {
     pub drives: [Drive; 4],
     imu: slipwalk_can::config::ImuConfig,
     switches: slipwalk_can::config::SwitchConfig,
+    speed_command: Option<slipwalk_can::config::SpeedCommandConfig>,
+    /// An operator's speed commands: (SYNC count, m/s), in order; each is sent with that SYNC's
+    /// sensor frames.
+    pub operator: Vec<(u64, f64)>,
     data: MjData<&'static MjModel>,
     sensors: SensorMap,
     actuators: ActuatorMap,
@@ -132,6 +136,8 @@ impl Emulator {
             drives,
             imu: config.imu.clone(),
             switches: config.switches.clone(),
+            speed_command: config.speed_command,
+            operator: Vec::new(),
             sensors: SensorMap::new(model).unwrap(),
             actuators: ActuatorMap::new(model).unwrap(),
             threshold: sensor_map::contact_threshold(model),
@@ -356,6 +362,14 @@ impl Emulator {
         let s = self.switches.encode(m.touch.map(|f| f > self.threshold));
         let n = self.switches.frame_len();
         self.send(self.switches.id, &s[..n]);
+        if let Some(c) = self.speed_command {
+            while let Some(&(_, speed)) = self.operator.first().filter(|(at, _)| *at <= self.syncs)
+            {
+                self.operator.remove(0);
+                let bytes = c.encode(speed);
+                self.send(c.id, &bytes[..c.frame_len()]);
+            }
+        }
     }
 
     fn sdo(&mut self, i: usize, r: Request) -> Response {
