@@ -144,6 +144,8 @@ def run(scene: Path, duration: float, fmu_path: Path = DEFAULT_FMU, speed: float
     """Co-simulate `duration` s of the controller FMU on the MuJoCo `scene`. `speed_changes`:
     (time s, speed m/s) in order of time; each sets the tunable `speed` before the first step
     that starts at or after its time (within 1 µs), as `slipwalk walk --speed-change` does."""
+    if any(b[0] < a[0] for a, b in zip(speed_changes, speed_changes[1:])):
+        raise ValueError(f"speed_changes must be in order of time: {speed_changes}")
     description = read_model_description(str(fmu_path))
     vr = {v.name: v.valueReference for v in description.modelVariables}
     inputs = [vr[f"{j}_angle"] for j in JOINTS] + [vr[f"{j}_rate"] for j in JOINTS]

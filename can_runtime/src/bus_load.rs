@@ -18,20 +18,29 @@ pub struct Load {
     pub fraction: f64,
 }
 
-/// Worst-case bits from the start of the SYNC to the end of the last frame the master reads
-/// after it: the SYNC, 4 TPDO1 (8 B), the IMU and switch frames.
-pub fn read_window_bits(config: &RobotConfig) -> u32 {
+/// Worst-case bits of the frames every SYNC brings: the SYNC, 4 TPDO1 (8 B), the IMU and
+/// switch frames.
+fn sensor_bits(config: &RobotConfig) -> u32 {
     frame_bits(0)
         + 4 * frame_bits(8)
         + frame_bits(config.imu.frame_len() as u32)
         + frame_bits(config.switches.frame_len() as u32)
 }
 
-/// The cyclic traffic of `config`: the read window's frames ([`read_window_bits`]) and 4
-/// RPDO1 (4 B), plus the heartbeats averaged per cycle.
+/// Worst-case bits from the start of the SYNC to the end of the last frame the master reads
+/// after it: [`sensor_bits`], and a speed command that may land among them.
+pub fn read_window_bits(config: &RobotConfig) -> u32 {
+    let command = config
+        .speed_command
+        .map(|c| frame_bits(c.frame_len() as u32));
+    sensor_bits(config) + command.unwrap_or(0)
+}
+
+/// The cyclic traffic of `config`: the frames every SYNC brings and 4 RPDO1 (4 B), plus the
+/// heartbeats averaged per cycle. A speed command is not cyclic and is left out.
 pub fn cycle_load(config: &RobotConfig) -> Load {
     let b = &config.bus;
-    let bits = read_window_bits(config) + 4 * frame_bits(4);
+    let bits = sensor_bits(config) + 4 * frame_bits(4);
     let heartbeat = 4.0 * f64::from(frame_bits(1)) * f64::from(b.period_us)
         / (1000.0 * f64::from(b.heartbeat_ms));
     let cycle_bits = f64::from(b.bitrate) * f64::from(b.period_us) * 1e-6;

@@ -337,6 +337,15 @@ impl RobotConfig {
         check_field("imu.accel_z", &self.imu.accel_z)?;
         if let Some(c) = &self.speed_command {
             check_field("speed_command.speed", &c.speed)?;
+            let reach = f64::from(i16::MAX) * c.speed.scale.abs();
+            check(reach >= slipwalk::Config::MAX_SPEED, || {
+                format!(
+                    "speed_command.speed.scale {}: 16 bits reach only {reach:.3} m/s, short of \
+                     the controller's {} m/s",
+                    c.speed.scale,
+                    slipwalk::Config::MAX_SPEED
+                )
+            })?;
         }
         let s = &self.switches;
         check(s.right.byte < 8 && s.left.byte < 8, || {
@@ -396,8 +405,8 @@ impl RobotConfig {
         check(window_us <= f64::from(b.read_after_sync_us), || {
             format!(
                 "bus.read_after_sync_us {} µs is shorter than the {window_us:.0} µs the SYNC and \
-                 the sensor frames take at {} bit/s ({window} bits, worst-case stuffing): they \
-                 would be read before they arrive",
+                 the frames read after it take at {} bit/s ({window} bits, worst-case \
+                 stuffing): they would be read before they arrive",
                 b.read_after_sync_us, b.bitrate
             )
         })?;
@@ -449,8 +458,12 @@ mod tests {
         let e = with(&|c| c.bus.bitrate = 125_000);
         assert!(e.contains("do not fit"), "{e}");
         assert!(with(&|c| c.bus.startup_timeout_ms = 0).contains("startup_timeout_ms"));
-        // SYNC, 4 TPDOs, IMU and switches: 795 bits, 795 µs at 1 Mbit/s.
-        let e = with(&|c| c.bus.read_after_sync_us = 700);
+        // SYNC, 4 TPDOs, IMU and switches: 795 bits, 795 µs at 1 Mbit/s (870 with a speed
+        // command among them, below).
+        let e = with(&|c| {
+            c.bus.read_after_sync_us = 700;
+            c.speed_command = None;
+        });
         assert!(e.contains("shorter than the 795 µs"), "{e}");
         let e = with(&|c| {
             c.switches.left.byte = c.switches.right.byte;
@@ -487,5 +500,14 @@ mod tests {
         assert!(e.contains("speed_command.speed.scale"), "{e}");
         let e = with(&|s| s.speed.offset = 7);
         assert!(e.contains("speed_command.speed.offset 7 > 6"), "{e}");
+        let e = with(&|s| s.speed.scale = 1e-5);
+        assert!(e.contains("16 bits reach only 0.328 m/s"), "{e}");
+        // A speed command in the read window: 795 + 75 bits, 870 µs at 1 Mbit/s.
+        let mut c = c.clone();
+        c.bus.read_after_sync_us = 860;
+        let e = c.validate().unwrap_err().0;
+        assert!(e.contains("shorter than the 870 µs"), "{e}");
+        c.speed_command = None;
+        assert_eq!(c.validate(), Ok(()));
     }
 }

@@ -118,6 +118,8 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         self.stats = CycleStats::default();
         self.hqp_failed_cycles = 0;
         self.refused_speed_commands = 0;
+        // Only commands received once the loop runs count (replay sees no earlier cycle).
+        self.master.speed_command = None;
     }
 
     /// One cycle (module docs); `Err` is why the loop must enter the safe state. Allocates
@@ -148,7 +150,9 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
             return Err(StopReason::Interrupted);
         }
         if let Some(speed) = self.master.speed_command.take() {
-            let refused = self.controller.set_speed(speed).is_err();
+            // The range first: a refusal's error message would allocate.
+            let valid = (0.0..=slipwalk::Config::MAX_SPEED).contains(&speed);
+            let refused = !valid || self.controller.set_speed(speed).is_err();
             self.refused_speed_commands += u64::from(refused);
         }
         let time = (deadline - self.schedule.t0) as f64 * 1e-9;

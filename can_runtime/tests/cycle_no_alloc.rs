@@ -1,6 +1,6 @@
 //! The 500 Hz cycle allocates nothing (issue 8): 1000 cycles of `Runtime::cycle` over the
-//! socket against the emulated robot — SYNC, TPDO/IMU/switch reads, checks, the controller's
-//! tick, RPDOs — with allocations counted on the test's own thread, only inside `cycle` and
+//! socket against the emulated robot — SYNC, TPDO/IMU/switch reads, checks, speed commands (one
+//! taken, one refused), the controller's tick, RPDOs — with allocations counted on the test's own thread, only inside `cycle` and
 //! not while the emulator (MuJoCo, run inside the clock's sleeps) advances.
 
 #[allow(dead_code)] // this test uses only part of the shared support
@@ -41,6 +41,7 @@ fn a_cycle_allocates_nothing() {
     master.start_up().expect("start-up");
     let controller = Controller::new(master.config().controller().unwrap()).unwrap();
     let mut rt = Runtime::new(master, controller, None);
+    rt.master.clock_mut().0.emulator.operator = vec![(300, 0.2), (600, 5.0)];
     let stop = AtomicBool::new(false);
     rt.start_cycles();
     let mut inside = 0;
@@ -51,6 +52,7 @@ fn a_cycle_allocates_nothing() {
         assert_eq!(result, Ok(()));
     }
     assert_eq!(inside, 0, "allocations in 1000 cycles");
+    assert_eq!((rt.last.speed, rt.refused_speed_commands()), (0.2, 1));
     assert!(
         rt.last.torque.iter().any(|t| *t != 0.0),
         "the controller ran"

@@ -68,11 +68,18 @@ impl Instance {
         instance
     }
 
-    /// Back to the state after [`Instance::new`]: the configured speed, the controller reset,
-    /// zero torque, the noise re-seeded, the next `sense` steps.
-    pub fn reset(&mut self) {
+    /// `mj_resetData`: back to the state after [`Instance::new`], the configured speed
+    /// included.
+    pub fn reset_to_configured(&mut self) {
         // Valid: `Controller::new` took it.
         let _ = self.controller.set_speed(self.initial_speed);
+        self.reset();
+    }
+
+    /// The controller starts over (a clock set back, a timestep restored): standing, zero
+    /// torque, the noise re-seeded, the next `sense` steps; the speed in force (a host's
+    /// command) is kept.
+    pub fn reset(&mut self) {
         self.controller.reset();
         self.next_tick = f64::NEG_INFINITY;
         self.last = Actuation::default();

@@ -20,7 +20,8 @@
 //! - One more `plugin_state` value, [`SPEED_SLOT`], is the desired speed, an input: `reset`
 //!   writes the configured one; a host writes another to change it while the robot walks, and
 //!   each `mj_forward` hands it to the controller and writes back the speed in force (a
-//!   refused value, out of [0, 2] m/s or NaN, is replaced by it, with a warning).
+//!   refused value, out of [0, 2] m/s or NaN, is replaced by it, with a warning). A controller
+//!   that starts over (the clock set back, the timestep restored) keeps the speed in force.
 //! - `mj_copyData`: the destination keeps its own instance (MuJoCo keeps `dest->plugin_data`;
 //!   its `init` made it) and `copy` overwrites it with a clone of the source's: controller
 //!   (estimator, gait phase, spring, QP state), schedule, held torque and noise generator. The
@@ -203,7 +204,7 @@ unsafe extern "C" fn reset(
     guarded("reset", (), || {
         // SAFETY: plugin_data is the pointer `init` stored (or null).
         if let Some(i) = unsafe { (plugin_data as *mut Instance).as_mut() } {
-            i.reset();
+            i.reset_to_configured();
             if !state.is_null() {
                 // SAFETY: MuJoCo passes this instance's NSTATE state values.
                 publish(i, unsafe { std::slice::from_raw_parts_mut(state, NSTATE) });

@@ -19,6 +19,9 @@ pub struct PluginActuators {
     gear: [f64; 4],
     /// Address of the driving instance's `plugin_state`.
     state: usize,
+    /// Address of its desired speed, after the published tick; `None` from a plugin library
+    /// that publishes no more than the tick (an older build).
+    speed: Option<usize>,
 }
 
 /// `mjOPTION.disableactuator` bits of the groups of every plugin actuator in `model`.
@@ -52,10 +55,13 @@ impl PluginActuators {
             gear[i] = model.actuator_gear()[out][0];
             instance = model.actuator_plugin()[a] as usize;
         }
+        let state = model.plugin_stateadr()[instance] as usize;
+        let takes_speed = model.plugin_statenum()[instance] as usize > PACKED_LEN;
         Ok(Self {
             force,
             gear,
-            state: model.plugin_stateadr()[instance] as usize,
+            state,
+            speed: takes_speed.then_some(state + PACKED_LEN),
         })
     }
 
@@ -68,11 +74,20 @@ impl PluginActuators {
         Actuation::unpack(state)
     }
 
+    /// Whether the instance takes a desired speed from `plugin_state`.
+    pub fn takes_speed(&self) -> bool {
+        self.speed.is_some()
+    }
+
     /// Set the instance's desired speed (m/s): its `plugin_state` value after the published
-    /// tick, which the next `mj_forward` hands to the controller.
-    pub fn set_speed<M: ModelType>(&self, data: &mut MjData<M>, speed: f64) {
-        if let Some(slot) = data.plugin_state_mut().get_mut(self.state + PACKED_LEN) {
-            *slot = speed;
+    /// tick, which the next `mj_forward` hands to the controller. False if it takes none.
+    pub fn set_speed<M: ModelType>(&self, data: &mut MjData<M>, speed: f64) -> bool {
+        match self.speed.and_then(|i| data.plugin_state_mut().get_mut(i)) {
+            Some(slot) => {
+                *slot = speed;
+                true
+            }
+            None => false,
         }
     }
 

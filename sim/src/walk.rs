@@ -417,6 +417,10 @@ fn check_plugin_options(model: &MjModel, options: &WalkOptions) -> Result<(), Wa
     }
 }
 
+const NO_SPEED_INPUT: &str = "--speed-change: this slipwalk.walker library takes no speed \
+     command (an older build): rebuild it (cargo build --release -p slipwalk-mujoco) or pass \
+     --inprocess";
+
 /// Run the walking controller in the scene, by plugin or in process (`options.driver`).
 pub fn run(options: &WalkOptions) -> Result<WalkRun, WalkError> {
     match options.driver {
@@ -424,7 +428,11 @@ pub fn run(options: &WalkOptions) -> Result<WalkRun, WalkError> {
             Controller::new(controller_config(setup)).map_err(|e| WalkError::Walker(e.to_string()))
         }),
         Driver::Plugin => run_drive::<Controller, _>(options, |_, model| {
-            Ok(Drive::Plugin(PluginActuators::new(model)?))
+            let plugin = PluginActuators::new(model)?;
+            if !options.speed_changes.is_empty() && !plugin.takes_speed() {
+                return Err(WalkError::Options(NO_SPEED_INPUT.into()));
+            }
+            Ok(Drive::Plugin(plugin))
         }),
     }
 }
@@ -462,10 +470,8 @@ impl<W: Walker> Drive<W> {
     fn set_speed(&mut self, data: &mut MjData<&MjModel>, speed: f64) -> Result<(), WalkError> {
         match self {
             Self::InProcess { walker, .. } => walker.set_speed(speed).map_err(WalkError::Walker),
-            Self::Plugin(plugin) => {
-                plugin.set_speed(data, speed);
-                Ok(())
-            }
+            Self::Plugin(plugin) if plugin.set_speed(data, speed) => Ok(()),
+            Self::Plugin(_) => Err(WalkError::Options(NO_SPEED_INPUT.into())),
         }
     }
 

@@ -330,7 +330,8 @@ def test_diagnostics_are_published_in_plugin_state():
 
 def test_the_desired_speed_is_commanded_through_plugin_state():
     """0.3 m/s as configured; 0.1 written at 6 s; a refused 5 m/s written back with a warning;
-    mj_resetData restores the configured speed."""
+    a controller that starts over (the clock set back) keeps 0.1; mj_resetData restores the
+    configured speed."""
     m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
     d = start(m)
     assert d.plugin_state[SPEED] == 0.3  # reset wrote the configured speed
@@ -357,6 +358,15 @@ def test_the_desired_speed_is_commanded_through_plugin_state():
     assert d.plugin_state[SPEED] == 0.1
     assert len(warnings) == 1 and "speed 5 refused" in warnings[0], warnings
     assert d.qpos[1] > 0.3  # still walking upright
+    d.time = 0.0  # a hand-made episode reset: the clock goes back, the controller starts over
+    warnings.clear()
+    mujoco.set_mju_user_warning(warnings.append)
+    try:
+        mujoco.mj_step(m, d)
+    finally:
+        mujoco.set_mju_user_warning(previous)
+    assert len(warnings) == 1 and "time went back" in warnings[0], warnings
+    assert d.plugin_state[SPEED] == 0.1
     mujoco.mj_resetDataKeyframe(m, d, m.key("walk_start").id)
     assert d.plugin_state[SPEED] == 0.3
     assert hip_speed(4.0, 6.0) == pytest.approx(0.3, abs=0.03)
