@@ -24,7 +24,7 @@ pub use slipwalk::io::CONTROL_PERIOD;
 #[derive(Clone)]
 pub struct Instance {
     controller: Controller,
-    /// The configured desired speed (m/s), restored by [`Instance::reset`].
+    /// The configured desired speed (m/s), restored by [`Instance::reset_to_configured`].
     initial_speed: f64,
     binding: Binding,
     /// Contact when touch > this (N).

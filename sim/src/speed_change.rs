@@ -3,12 +3,12 @@
 //! A run's changes come in order of time; the desired speed in force at a tick is the last
 //! change at or before it, else `--speed`.
 
+use std::fmt;
+use std::str::FromStr;
+
 /// How far (s) a tick's time may fall short of a change's and still be at it: MuJoCo's time
 /// is a running sum of timesteps (tick 3000 of a 0.5 ms scene is at 5.999999999999394 s).
 pub const TIME_TOLERANCE: f64 = 1e-6;
-
-use std::fmt;
-use std::str::FromStr;
 
 /// One change of the desired speed.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

@@ -64,7 +64,7 @@ pub struct WalkOptions {
     pub robot: Option<Robot>,
     /// Desired speed (m/s).
     pub speed: f64,
-    /// Changes of the desired speed during the run, in order of time (in process only).
+    /// Changes of the desired speed during the run, in order of time.
     pub speed_changes: Vec<SpeedChange>,
     /// Simulated time (s).
     pub duration: f64,

@@ -188,9 +188,10 @@ impl Summary {
             .iter()
             .map(|c| format!("{:.2} from {} s", c.speed, c.time))
             .collect();
-        match each.is_empty() {
-            true => format!("{:.2} m/s", self.desired_speed_mps),
-            false => format!("{:.2} m/s ({})", self.desired_speed_mps, each.join(", ")),
+        if each.is_empty() {
+            format!("{:.2} m/s", self.desired_speed_mps)
+        } else {
+            format!("{:.2} m/s ({})", self.desired_speed_mps, each.join(", "))
         }
     }
 
