@@ -223,11 +223,9 @@ fn target_dir() -> PathBuf {
 /// Builds the FMU's cdylib and packager (release) and writes the `.fmu`.
 fn fmu() -> Result<PathBuf> {
     run(cargo().args(["build", "--release", "--quiet", "-p", "slipwalk-fmu"]))?;
-    let release = target_dir().join("release");
     let fmu = root().join(FMU_PATH);
-    run(Command::new(release.join("slipwalk-fmu-package"))
-        .arg(release.join("libslipwalk_fmu.so"))
-        .arg(&fmu))?;
+    // The packager finds the cdylib cargo built next to it.
+    run(Command::new(target_dir().join("release/slipwalk-fmu-package")).arg(&fmu))?;
     Ok(fmu)
 }
 
