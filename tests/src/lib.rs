@@ -33,19 +33,11 @@ pub fn load_scene_for_motors(path: &std::path::Path) -> mujoco_rs::prelude::MjMo
     model
 }
 
-/// SplitMix64 uniform numbers in [lo, hi): deterministic test states without a dependency.
-pub struct Rng(pub u64);
+#[path = "../../controller/tests/support/splitmix.rs"]
+mod splitmix;
 
-impl Rng {
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+/// SplitMix64 uniform numbers in [lo, hi): deterministic test states without a dependency.
+pub use splitmix::SplitMix64 as Rng;
 
 /// The joint angles of the `walk_start` keyframe (models/biped.xml), where runs start.
 pub const STAND: [f64; 4] = [-0.512045, 0.764686, -0.25264, 0.764686];

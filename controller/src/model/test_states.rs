@@ -3,20 +3,18 @@
 use super::{RobotModel, Vector7};
 use crate::params::RobotParams;
 
-pub(crate) struct States(u64);
+#[path = "../../tests/support/splitmix.rs"]
+mod splitmix;
+
+pub(crate) struct States(splitmix::SplitMix64);
 
 impl States {
     pub fn new(seed: u64) -> Self {
-        Self(seed)
+        Self(splitmix::SplitMix64(seed))
     }
 
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+        self.0.uniform(lo, hi)
     }
 
     /// q with hip x in [-1, 1] m, z in [0.2, 1] m, angles in [-π, π]; q̇ in [-3, 3].

@@ -4,23 +4,22 @@
 use nalgebra::{DMatrix, DVector};
 use slipwalk::hqp::{HqpProblem, TaskId};
 
-/// SplitMix64: small deterministic generator, so tests need no RNG dependency.
-pub struct Rng(u64);
+#[path = "../support/splitmix.rs"]
+mod splitmix;
+
+/// The tests' generator ([`splitmix::SplitMix64`]), seeded through the golden-ratio constant.
+pub struct Rng(splitmix::SplitMix64);
 
 impl Rng {
     pub fn new(seed: u64) -> Self {
-        Self(seed ^ 0x9E37_79B9_7F4A_7C15)
+        Self(splitmix::SplitMix64(seed ^ 0x9E37_79B9_7F4A_7C15))
     }
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     /// Uniform in [−1, 1).
     pub fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        self.0.uniform(-1.0, 1.0)
     }
     pub fn below(&mut self, n: usize) -> usize {
         (self.next_u64() % n as u64) as usize
