@@ -151,7 +151,7 @@ impl<B: Bus, C: Clock> Runtime<B, C> {
         }
         if let Some(speed) = self.master.speed_command.take() {
             // The range first: a refusal's error message would allocate.
-            let valid = (0.0..=slipwalk::Config::MAX_SPEED).contains(&speed);
+            let valid = slipwalk::Config::is_valid_speed(speed);
             let refused = !valid || self.controller.set_speed(speed).is_err();
             self.refused_speed_commands += u64::from(refused);
         }

@@ -73,6 +73,12 @@ impl Config {
     /// The highest desired speed a configuration takes, m/s.
     pub const MAX_SPEED: f64 = 2.0;
 
+    /// Whether `speed` (m/s) is a desired speed a configuration takes: in [0, MAX_SPEED]. The
+    /// check without an error value, for hosts that must not allocate (a CAN cycle).
+    pub fn is_valid_speed(speed: f64) -> bool {
+        (0.0..=Self::MAX_SPEED).contains(&speed)
+    }
+
     /// The paper's 4.87 kg robot walking at 0.3 m/s (§4.1).
     pub fn paper() -> Self {
         let robot = RobotParams::table2();
@@ -182,17 +188,13 @@ impl Config {
             message,
         })?;
         let s = &self.slip;
-        check(
-            "speed",
-            self.speed.is_finite() && (0.0..=Self::MAX_SPEED).contains(&self.speed),
-            || {
-                format!(
-                    "must be in [0, {}] m/s, got {}",
-                    Self::MAX_SPEED,
-                    self.speed
-                )
-            },
-        )?;
+        check("speed", Self::is_valid_speed(self.speed), || {
+            format!(
+                "must be in [0, {}] m/s, got {}",
+                Self::MAX_SPEED,
+                self.speed
+            )
+        })?;
         check(
             "slip.com_height",
             s.com_height.is_finite() && s.com_height > 0.0 && s.com_height < s.l_slack,

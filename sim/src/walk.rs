@@ -248,7 +248,7 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
         )));
     }
     let speed = options.speed;
-    if !(speed.is_finite() && (0.0..=Config::MAX_SPEED).contains(&speed)) {
+    if !Config::is_valid_speed(speed) {
         return Err(WalkError::Options(format!(
             "--speed must be in [0, {}] m/s, got {speed}",
             Config::MAX_SPEED
@@ -262,7 +262,7 @@ fn validate(options: &WalkOptions) -> Result<(), WalkError> {
                 c.time
             )));
         }
-        if !(0.0..=Config::MAX_SPEED).contains(&c.speed) {
+        if !Config::is_valid_speed(c.speed) {
             return Err(WalkError::Options(format!(
                 "--speed-change at {} s: the speed must be in [0, {}] m/s, got {}",
                 c.time,

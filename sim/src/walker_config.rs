@@ -203,11 +203,7 @@ impl WalkerConfig {
         };
         Ok(Self {
             robot,
-            speed: opt(
-                "speed",
-                |v| (0.0..=slipwalk::Config::MAX_SPEED).contains(&v),
-                "in [0, 2] m/s",
-            )?,
+            speed: opt("speed", slipwalk::Config::is_valid_speed, "in [0, 2] m/s")?,
             height: opt("height", |v| v > 0.0, "> 0 m")?,
             torque_limit: opt("torque_limit", |v| v > 0.0, "> 0 N·m")?,
             noise,
