@@ -5,9 +5,10 @@
 //! Each tick turns the estimated state into a [`WbcCommand`]:
 //! - **Standing**: both feet in stance, the CoM held where it is.
 //! - **Launch**: still in double support, the CoM accelerates forward at
-//!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front (right) foot
+//!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front foot
 //!   is [`GaitParams::launch_handover`]·K_vx·v ahead of the CoM, that is the first
-//!   "touchdown": the right foot becomes the stance foot and the left leg starts its swing.
+//!   "touchdown": the front foot (the right one in the standing pose) becomes the stance foot
+//!   and the other leg starts its swing.
 //! - **Step**: single support on the stance foot; the CoM follows the SLIP reference of the
 //!   current spring `u` ([`ComReference`]); the swing foot follows [`SwingFoot`] to Eq. 5's
 //!   ζ_x, computed every tick from the *estimated* velocity (§4.1; or the one predicted for
@@ -39,6 +40,10 @@
 //!   [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
 //!   after it, Eq. 5 uses the episode's gains and the swing foot a stiffer PD
 //!   ([`crate::push_episode`]).
+//! - **Stop** ([`crate::stop`]): with the desired speed 0, a touchdown slower than
+//!   [`StopParams::speed`] makes its step the last; its foot lands beyond the capture point,
+//!   and on its contact the robot stands, the CoM coming to rest at the capture point. A later
+//!   speed > 0 starts the walk again from the front foot.
 //! - **Fault**: pitch or CoM height out of range, or a state the controller cannot use
 //!   ([`Gait::fault`]); the controller damps the joints until a reset.
 
@@ -54,6 +59,7 @@ use crate::slip::{
     ComReference, ComSample, LegMotion, SpringParams, StanceState, StepContext, StiffnessOptimizer,
     StiffnessSettings, TouchdownState, desired_touchdown,
 };
+use crate::stop::{Settle, StopParams};
 use crate::swing_foot::SwingFoot;
 use crate::wbc::{PointReference, WbcCommand};
 use nalgebra::Vector2;
@@ -126,6 +132,8 @@ pub struct GaitParams {
     pub recovery: RecoveryParams,
     /// The steps after a hard push, with the measured placement ([`crate::push_episode`]).
     pub push_episode: PushEpisodeParams,
+    /// Coming to a stop when the desired speed is 0 ([`crate::stop`]).
+    pub stop: StopParams,
     /// |pitch| beyond which the robot has fallen, rad.
     pub max_pitch: f64,
     /// CoM height above the stance foot, as a fraction of the desired height, below which the
@@ -160,6 +168,7 @@ impl Default for GaitParams {
             },
             recovery: RecoveryParams::default(),
             push_episode: PushEpisodeParams::default(),
+            stop: StopParams::default(),
             max_pitch: 0.8,
             min_height_fraction: 0.6,
         }
@@ -227,7 +236,8 @@ impl GaitParams {
         }
         self.push_episode
             .validate()
-            .map_err(|e| format!("push_episode: {e}"))
+            .map_err(|e| format!("push_episode: {e}"))?;
+        self.stop.validate().map_err(|e| format!("stop: {e}"))
     }
 
     /// The slopes the friction cones keep to at `time` s after the touchdown: the estimates,
@@ -286,6 +296,8 @@ struct Step {
     lowering: f64,
     /// The step's speed error passed the push episode's threshold: the episode starts here.
     pushed: bool,
+    /// The step is the last before a stop ([`crate::stop`]).
+    last: bool,
     /// Ground slopes under the stance foot estimated from the last footholds, rad.
     slopes: [f64; 2],
 }
@@ -302,7 +314,14 @@ pub struct Gait {
     phase: Phase,
     since: f64,
     hold: Vector2<f64>,
+    /// The CoM coming to rest after a stop.
+    settle: Option<Settle>,
+    /// Ground slopes under the feet when standing, rad: level at the start, the footholds'
+    /// after a stop.
+    stand_slopes: [f64; 2],
     launch_velocity: f64,
+    /// The foot the start-up push hands over to, the front one.
+    front: Foot,
     step: Option<Step>,
     steps: u32,
     u: SpringParams,
@@ -332,21 +351,25 @@ impl Gait {
             phase: Phase::Standing,
             since: f64::NAN,
             hold: Vector2::zeros(),
+            settle: None,
+            stand_slopes: [0.0; 2],
             launch_velocity: 0.0,
+            front: Foot::Right,
             step: None,
             steps: 0,
             u: slip.initial_u,
-            commanded: params.launch_speed.min(speed),
+            commanded: 0.0,
             episode_left: 0,
             position_error: 0.0,
-            duration: 0.8 * slip.t_swing,
+            duration: first_duration(&slip),
             touchdown: None,
             terrain: FootholdSlopes::new(params.max_slope, params.drop_for_max_slope),
         }
     }
 
     /// A new desired speed (m/s): the commanded one ramps toward it by
-    /// [`GaitParams::speed_ramp`] per step; from standing, `speed > 0` starts the walk.
+    /// [`GaitParams::speed_ramp`] per step; from standing, `speed > 0` starts the walk, and 0
+    /// while walking ends it in a stop ([`crate::stop`]).
     pub fn set_speed(&mut self, speed: f64) {
         self.speed = speed;
     }
@@ -430,14 +453,17 @@ impl Gait {
         match self.phase {
             Phase::Standing => {
                 if self.speed > 0.0 && time - self.since >= self.params.stand_time {
-                    self.phase = Phase::Launch;
-                    self.launch_velocity = 0.0;
+                    self.start_walk(terms);
                 }
-                Some(double_support(
-                    self.hold,
-                    Vector2::zeros(),
-                    Vector2::zeros(),
-                ))
+                let com = match self.settle {
+                    Some(settle) => settle.at(time),
+                    None => PointReference {
+                        position: self.hold,
+                        velocity: Vector2::zeros(),
+                        acceleration: Vector2::zeros(),
+                    },
+                };
+                Some(double_support(com, self.stand_slopes))
             }
             Phase::Launch => {
                 let accel = if self.launch_velocity < self.params.launch_speed.min(self.speed) {
@@ -447,15 +473,19 @@ impl Gait {
                 };
                 self.launch_velocity += accel * dt;
                 self.hold.x += self.launch_velocity * dt;
-                let behind = terms.foot(Foot::Right).position.x - terms.com.position.x;
+                let behind = terms.foot(self.front).position.x - terms.com.position.x;
                 let handover = self.params.launch_handover * self.slip.foot.k_v;
                 if behind <= handover * terms.com.velocity.x {
                     return self
-                        .begin_step(Foot::Right, terms)
+                        .begin_step(self.front, terms)
                         .then(|| self.step_command(terms));
                 }
-                let v = Vector2::new(self.launch_velocity, 0.0);
-                Some(double_support(self.hold, v, Vector2::new(accel, 0.0)))
+                let com = PointReference {
+                    position: self.hold,
+                    velocity: Vector2::new(self.launch_velocity, 0.0),
+                    acceleration: Vector2::new(accel, 0.0),
+                };
+                Some(double_support(com, self.stand_slopes))
             }
             Phase::Step(_) => {
                 let step = self.step.as_mut().expect("a step is in progress");
@@ -467,6 +497,21 @@ impl Gait {
                 };
                 let ready = step.sample.time >= self.params.min_swing_fraction * self.slip.t_swing;
                 if ready && step.contact_ticks >= self.params.contact_debounce {
+                    if step.last && !step.recovering {
+                        let omega = pendulum_omega(self.slip.gravity, terms, step.foot.y);
+                        let feet = terms.feet.map(|f| f.position.x);
+                        let (com, vx) = (terms.com.position, terms.com.velocity.x);
+                        let stop = self.params.stop;
+                        if let Some(settle) = stop.settle(time, com, vx, omega, feet) {
+                            let (stance, old) = (step.stance.other(), step.foot);
+                            return Some(self.stand(
+                                time,
+                                settle,
+                                terms.foot(stance).position,
+                                old,
+                            ));
+                        }
+                    }
                     if !self.begin_step(swing, terms) {
                         return None;
                     }
@@ -488,6 +533,45 @@ impl Gait {
             }
             Phase::Fault => None,
         }
+    }
+
+    /// From standing into the start-up push toward the front foot, the walk's state as at the
+    /// first start.
+    fn start_walk(&mut self, terms: &ModelTerms) {
+        let [right, left] = [Foot::Right, Foot::Left].map(|f| terms.foot(f).position.x);
+        self.front = if right >= left {
+            Foot::Right
+        } else {
+            Foot::Left
+        };
+        self.phase = Phase::Launch;
+        self.launch_velocity = 0.0;
+        self.settle = None;
+        self.commanded = self.params.launch_speed.min(self.speed);
+        self.episode_left = 0;
+        self.position_error = 0.0;
+        self.u = self.slip.initial_u;
+        self.duration = first_duration(&self.slip);
+    }
+
+    /// The last step's touchdown ([`crate::stop`]): both feet in stance, the CoM coming to
+    /// rest; the walk may start again after [`StopParams::settle_time`] and
+    /// [`GaitParams::stand_time`].
+    /// The friction cones keep to the slopes the last foothold `foot` shows after `old`.
+    fn stand(
+        &mut self,
+        time: f64,
+        settle: Settle,
+        foot: Vector2<f64>,
+        old: Vector2<f64>,
+    ) -> WbcCommand {
+        self.hold = settle.at(f64::INFINITY).position;
+        self.since = time + self.params.stop.settle_time;
+        self.settle = Some(settle);
+        self.stand_slopes = self.terrain.step(foot, old);
+        self.step = None;
+        self.phase = Phase::Standing;
+        double_support(settle.at(time), self.stand_slopes)
     }
 
     /// A touchdown on `stance` (or the end of the start-up push): measures `X^n`, runs Eq. 7
@@ -518,9 +602,18 @@ impl Gait {
             position_error: self.position_error,
         };
         // Eq. 5 places the foot for the commanded speed; Eq. 7 aims at what one step can reach.
+        // Stopping, the robot walks at the stop's approach speed until a touchdown begins the
+        // last step.
+        let stopping = self.speed == 0.0;
+        let goal = if stopping {
+            self.params.stop.approach_speed
+        } else {
+            self.speed
+        };
         let ramp = self.params.speed_ramp;
-        self.commanded += (self.speed - self.commanded).clamp(-ramp, ramp);
+        self.commanded += (goal - self.commanded).clamp(-ramp, ramp);
         let target = self.commanded;
+        let last = stopping && !episode && self.params.stop.begins_last_step(v.x);
         let change = self.params.max_speed_change;
         let reachable = v.x + (target - v.x).clamp(-change, change);
         let desired = desired_touchdown(reachable, self.slip.com_height);
@@ -577,6 +670,7 @@ impl Gait {
             recovering: false,
             lowering: 0.0,
             pushed: false,
+            last,
             slopes: self.terrain.step(foot, old),
         });
         true
@@ -633,6 +727,14 @@ impl Gait {
             .law
             .zeta(&StanceState::new(rel.x, rel.y, vx, v.y), s.time);
         let mut landing = (terms.com.position.x + zeta, v.x);
+        if step.last && !step.recovering {
+            let omega = pendulum_omega(self.slip.gravity, terms, step.foot.y);
+            let x = self
+                .params
+                .stop
+                .last_foothold(terms.com.position.x, v.x, omega);
+            landing = (x, 0.0);
+        }
         let late = time_to_landing <= 0.0;
         // A recovery step ([`crate::recovery_step`]): a foothold within the reach of the hip
         // where it will be at the landing time, the CoM reference lowered as far as it needs
@@ -701,17 +803,23 @@ fn stance_mask(foot: Foot) -> [bool; 2] {
     mask
 }
 
-fn double_support(p: Vector2<f64>, v: Vector2<f64>, a: Vector2<f64>) -> WbcCommand {
+/// The linear inverted pendulum's ω = √(g/h) for the CoM above the ground at `ground`, 1/s.
+fn pendulum_omega(gravity: f64, terms: &ModelTerms, ground: f64) -> f64 {
+    (gravity / (terms.com.position.y - ground)).sqrt()
+}
+
+/// The predicted duration of a walk's first step, before a return map has run, s.
+fn first_duration(slip: &SlipParams) -> f64 {
+    0.8 * slip.t_swing
+}
+
+fn double_support(com: PointReference, slopes: [f64; 2]) -> WbcCommand {
     WbcCommand {
         stance: [true, true],
-        com: PointReference {
-            position: p,
-            velocity: v,
-            acceleration: a,
-        },
+        com,
         swing: None,
         posture: [0.0; 3],
-        slopes: [0.0; 2],
+        slopes,
     }
 }
 

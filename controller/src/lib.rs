@@ -29,6 +29,7 @@ pub mod placement_velocity;
 pub mod push_episode;
 pub mod recovery_step;
 pub mod slip;
+pub mod stop;
 pub mod swing_foot;
 pub mod wbc;
 

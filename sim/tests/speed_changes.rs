@@ -164,23 +164,84 @@ fn the_controller_follows_speed_changes_on_flat_ground() {
     assert!(expected < 0.1, "{expected}");
 }
 
-/// Set to 0 while walking, the robot steps in place: it goes on walking, without drifting
-/// (it moves less than 0.15 m over the last 4 s).
+/// The ticks of `run` within `from..to` s.
+fn ticks(run: &WalkRun, from: f64, to: f64) -> impl Iterator<Item = &walk::TickRecord> {
+    run.ticks
+        .iter()
+        .filter(move |t| (from..to).contains(&t.time))
+}
+
+/// Asserts that over `from..to` s the robot stands at rest, its CoM at least 2 cm inside the
+/// feet and both feet loaded (more than 5 N each).
+fn assert_standing_at_rest(run: &WalkRun, from: f64, to: f64) {
+    for t in ticks(run, from, to) {
+        let at = t.time;
+        assert_eq!(t.status, slipwalk::Status::Standing, "{at} s");
+        assert!(
+            t.truth.com_vel[0].abs() < 0.005,
+            "{at} s: {:?}",
+            t.truth.com_vel
+        );
+        let [r, l] = t.truth.feet.map(|f| f[0]);
+        let x = t.truth.com[0];
+        assert!(
+            x > r.min(l) + 0.02 && x < r.max(l) - 0.02,
+            "{at} s: {x} in {r}, {l}"
+        );
+        assert!(t.touch.iter().all(|&f| f > 5.0), "{at} s: {:?} N", t.touch);
+    }
+}
+
+/// Set to 0 while walking at 0.3 m/s, the robot stops in one step ([`slipwalk::stop`]) and
+/// stands; set to 0.3 again, it walks off at 0.3 m/s.
 #[test]
-fn a_speed_of_zero_while_walking_steps_in_place() {
+fn a_speed_of_zero_stops_the_robot_and_a_new_speed_starts_it_again() {
     let options = WalkOptions {
         driver: Driver::InProcess,
-        ..flat(vec![change(4.0, 0.0)], 12.0)
+        ..flat(vec![change(4.0, 0.0), change(7.0, 0.3)], 12.0)
     };
     let run = walk::run(&options).unwrap();
     assert!(!run.summary.fell, "{:?}", run.summary.fall_reason);
-    let v = touchdown_speeds(&run, 8.0, 12.0);
-    assert!(v.len() >= 14, "{v:?}");
-    assert!(v.iter().all(|v| v.abs() <= 0.05), "{v:?}");
-    let last = run.ticks.last().unwrap();
-    let at_8_s = run.ticks.iter().find(|t| t.time >= 8.0).unwrap();
-    let drift = last.truth.com[0] - at_8_s.truth.com[0];
-    assert!(drift.abs() < 0.15, "{drift} m");
-    assert_eq!(last.status, slipwalk::Status::Walking);
-    assert_eq!(last.desired_speed, 0.0);
+    // The first touchdown after the change begins the last step: no other until the restart.
+    let stopping = touchdown_speeds(&run, 4.0, 7.0);
+    assert_eq!(stopping.len(), 1, "{stopping:?}");
+    assert!(ticks(&run, 4.5, 7.0).all(|t| t.status == slipwalk::Status::Standing));
+    assert_standing_at_rest(&run, 5.5, 7.0);
+    let v = touchdown_speeds(&run, 9.0, 12.0);
+    assert!(v.len() >= 12, "{v:?}");
+    assert!(v.iter().all(|v| (v - 0.3).abs() <= 0.05), "{v:?}");
+    assert_eq!(run.ticks.last().unwrap().status, slipwalk::Status::Walking);
+}
+
+/// The course's 21° ramps: the robot stops on each and walks on.
+#[test]
+fn the_robot_stops_and_starts_again_on_the_ramps() {
+    let changes = vec![
+        change(6.0, 0.0),
+        change(8.5, 0.3),
+        change(12.6, 0.0),
+        change(15.0, 0.3),
+    ];
+    let options = WalkOptions {
+        driver: Driver::InProcess,
+        duration: 20.0,
+        speed_changes: changes,
+        ..WalkOptions::new(scene::resolve("course").unwrap())
+    };
+    let run = walk::run(&options).unwrap();
+    assert!(!run.summary.fell, "{:?}", run.summary.fall_reason);
+    // A foot on the ramp up (x 1.17–1.67 m; the other on the plateau above), then on the ramp
+    // down (2.31–2.81 m).
+    for (from, to, ground) in [(7.5, 8.5, 1.17..1.67), (14.0, 15.0, 2.31..2.81)] {
+        assert_standing_at_rest(&run, from, to);
+        let feet = run
+            .ticks
+            .iter()
+            .find(|t| t.time >= from)
+            .unwrap()
+            .truth
+            .feet;
+        assert!(feet.iter().any(|f| ground.contains(&f[0])), "{feet:?}");
+    }
+    assert!(run.summary.distance_m > 3.0, "{}", run.summary.distance_m);
 }
