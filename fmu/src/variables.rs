@@ -102,7 +102,7 @@ pub const VARIABLES: [Variable;
         "speed",
         Parameter(SPEED),
         Some("m/s"),
-        "Desired walking speed (0 from the start: stand; set to 0 while walking: step in place); tunable between steps",
+        "Desired walking speed (0: stand; set to 0 while walking, the robot stops and stands); tunable between steps",
     ),
     var(
         "com_height",
