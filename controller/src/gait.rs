@@ -3,7 +3,7 @@
 //! the spring (Eq. 7), early and late touchdown, and fall detection.
 //!
 //! Each tick turns the estimated state into a [`WbcCommand`]:
-//! - **Standing**: both feet in stance, the CoM held where it is.
+//! - **Standing**: both feet in stance, the CoM held where it is (after a stop: coming to rest).
 //! - **Launch**: still in double support, the CoM accelerates forward at
 //!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front foot
 //!   is [`GaitParams::launch_handover`]·K_vx·v ahead of the CoM, that is the first
@@ -40,10 +40,11 @@
 //!   [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
 //!   after it, Eq. 5 uses the episode's gains and the swing foot a stiffer PD
 //!   ([`crate::push_episode`]).
-//! - **Stop** ([`crate::stop`]): with the desired speed 0, a touchdown slower than
-//!   [`StopParams::speed`] makes its step the last; its foot lands beyond the capture point,
-//!   and on its contact the robot stands, the CoM coming to rest at the capture point. A later
-//!   speed > 0 starts the walk again from the front foot.
+//! - **Stop** ([`crate::stop`]): with the desired speed 0 the commanded one ramps to
+//!   [`StopParams::approach_speed`], and a touchdown at [`StopParams::speeds`] makes its step
+//!   the last; its foot lands beyond the capture point, and on its contact the robot stands,
+//!   the CoM coming to rest at the capture point. A later speed > 0 starts the walk again from
+//!   the front foot.
 //! - **Fault**: pitch or CoM height out of range, or a state the controller cannot use
 //!   ([`Gait::fault`]); the controller damps the joints until a reset.
 
@@ -554,10 +555,9 @@ impl Gait {
         self.duration = first_duration(&self.slip);
     }
 
-    /// The last step's touchdown ([`crate::stop`]): both feet in stance, the CoM coming to
-    /// rest; the walk may start again after [`StopParams::settle_time`] and
-    /// [`GaitParams::stand_time`].
-    /// The friction cones keep to the slopes the last foothold `foot` shows after `old`.
+    /// The last step's touchdown on `foot` ([`crate::stop`]): both feet in stance, the CoM
+    /// coming to rest, the friction cones keeping to the slopes `foot` shows after `old`; the
+    /// walk may start again after [`StopParams::settle_time`] and [`GaitParams::stand_time`].
     fn stand(
         &mut self,
         time: f64,
