@@ -613,7 +613,9 @@ impl Gait {
         let ramp = self.params.speed_ramp;
         self.commanded += (goal - self.commanded).clamp(-ramp, ramp);
         let target = self.commanded;
-        let last = stopping && !episode && self.params.stop.begins_last_step(v.x);
+        let omega = pendulum_omega(self.slip.gravity, terms, foot.y);
+        let capture = com.x + v.x / omega - foot.x;
+        let last = stopping && !episode && self.params.stop.begins_last_step(v.x, capture);
         let change = self.params.max_speed_change;
         let reachable = v.x + (target - v.x).clamp(-change, change);
         let desired = desired_touchdown(reachable, self.slip.com_height);

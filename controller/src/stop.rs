@@ -1,8 +1,9 @@
 //! Coming to a stop (our addition: the paper's robot never stops). Once the desired speed is
-//! 0, the robot walks at [`StopParams::approach_speed`] and the first touchdown with a CoM
-//! speed in [`StopParams::speeds`] begins the last step. Its swing
-//! foot lands [`StopParams::margin`] beyond the capture point ξ = x + v_x/ω (ω = √(g/h), the
-//! linear inverted pendulum's): with both feet down the CoM comes to rest at ξ, the zero-moment
+//! 0, the robot walks at [`StopParams::approach_speed`], and the first touchdown with a CoM
+//! speed in [`StopParams::speeds`] and the capture point ξ = x + v_x/ω (ω = √(g/h), the
+//! linear inverted pendulum's) at least [`StopParams::capture_ahead`] ahead of the new stance
+//! foot begins the last step: the CoM will pass over that foot. Its swing
+//! foot lands [`StopParams::margin`] beyond the capture point: with both feet down the CoM comes to rest at ξ, the zero-moment
 //! point held there, x(t) = ξ − (v₀/ω) e^{−ωt} ([`Settle`]). A point-footed robot can move its
 //! CoM in double support only by letting it fall toward the zero-moment point, so a stop that
 //! asked the CoM back to the feet's midpoint from above one of them could only rock it from
@@ -18,6 +19,9 @@ pub struct StopParams {
     /// The CoM speeds v_x at a touchdown, from and below, with which the desired speed 0 makes
     /// the step the last, m/s.
     pub speeds: [f64; 2],
+    /// Least distance of the capture point ahead of the stance foot at the touchdown that
+    /// begins the last step, m (a CoM short of it stalls above that foot).
+    pub capture_ahead: f64,
     /// The speed the gait ramps to (by `GaitParams::speed_ramp` per step) while stopping, m/s.
     pub approach_speed: f64,
     /// How far beyond the capture point the last foot lands, m.
@@ -33,6 +37,7 @@ impl Default for StopParams {
     fn default() -> Self {
         Self {
             speeds: [0.1, 0.4],
+            capture_ahead: 0.01,
             approach_speed: 0.2,
             margin: 0.05,
             edge: 0.02,
@@ -46,7 +51,14 @@ impl StopParams {
     /// approach speed, the margin above the edge.
     pub fn validate(&self) -> Result<(), String> {
         let [low, high] = self.speeds;
-        let values = [low, high, self.margin, self.edge, self.settle_time];
+        let values = [
+            low,
+            high,
+            self.capture_ahead,
+            self.margin,
+            self.edge,
+            self.settle_time,
+        ];
         if values.iter().all(|v| v.is_finite() && *v >= 0.0)
             && (low..high).contains(&self.approach_speed)
             && self.margin > self.edge
@@ -59,9 +71,10 @@ impl StopParams {
         }
     }
 
-    /// Whether a touchdown at CoM speed `vx` begins the last step.
-    pub fn begins_last_step(&self, vx: f64) -> bool {
-        (self.speeds[0]..self.speeds[1]).contains(&vx)
+    /// Whether a touchdown at CoM speed `vx`, its capture point `capture` (m) ahead of the new
+    /// stance foot, begins the last step.
+    pub fn begins_last_step(&self, vx: f64, capture: f64) -> bool {
+        (self.speeds[0]..self.speeds[1]).contains(&vx) && capture >= self.capture_ahead
     }
 
     /// Where the last foot lands for a CoM at `x` moving at `vx`, with `omega` = √(g/h).
@@ -126,10 +139,11 @@ mod tests {
     #[test]
     fn the_last_foot_lands_beyond_the_capture_point() {
         let p = StopParams::default();
-        assert!(p.begins_last_step(0.3) && p.begins_last_step(0.1));
+        assert!(p.begins_last_step(0.3, 0.03) && p.begins_last_step(0.1, 0.01));
         for v in [0.4, 0.05, -0.2, f64::NAN] {
-            assert!(!p.begins_last_step(v), "{v}");
+            assert!(!p.begins_last_step(v, 0.03), "{v}");
         }
+        assert!(!p.begins_last_step(0.3, 0.005) && !p.begins_last_step(0.3, f64::NAN));
         assert!((p.last_foothold(1.0, 0.25, 5.0) - 1.1).abs() < 1e-15);
         assert!(p.validate().is_ok());
         for bad in [
