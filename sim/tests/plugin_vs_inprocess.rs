@@ -1,8 +1,8 @@
 //! Issue 6: `slipwalk walk` through the `slipwalk.walker` MuJoCo plugin (libslipwalk_mujoco.so,
 //! built by `cargo build --release -p slipwalk-mujoco`; `cargo xtask test` does it first) and
 //! through the in-process controller give the same trajectory on flat ground, and the plugin
-//! hands the runner the same diagnostics (published in `plugin_state`), with a speed change
-//! too (the plugin takes it in its `plugin_state` speed value).
+//! hands the runner the same diagnostics (published in `plugin_state`), with speed changes and
+//! a stop too (the plugin takes them in its `plugin_state` speed value).
 
 use slipwalk::placement_velocity::PlacementVelocity;
 use slipwalk_sim::scene::{self, Scene};
@@ -39,6 +39,26 @@ fn plugin_and_inprocess_agree_through_speed_changes() {
     // The gait ramped its commanded speed down and up again: the touchdowns show it.
     let slowest = run.steps.iter().map(|s| s.com_vel[0]).fold(1.0, f64::min);
     assert!(slowest < 0.2, "{slowest}");
+}
+
+/// A stop (speed 0) and a new start run in the plugin's controller as in the in-process one.
+#[test]
+fn plugin_and_inprocess_agree_through_a_stop_and_a_new_start() {
+    let flat = scene::resolve("flat").unwrap();
+    let changes = [
+        SpeedChange {
+            time: 1.5,
+            speed: 0.0,
+        },
+        SpeedChange {
+            time: 3.5,
+            speed: 0.3,
+        },
+    ];
+    let run = assert_plugin_matches_inprocess(flat, PlacementVelocity::Measured, 5.5, &changes);
+    let status = |t: f64| run.ticks.iter().find(|k| k.time >= t).unwrap().status;
+    assert_eq!(status(3.0), slipwalk::Status::Standing);
+    assert_eq!(status(5.4), slipwalk::Status::Walking);
 }
 
 /// The plugin's `<config key="placement" value="predicted"/>` is the in-process
