@@ -3,7 +3,7 @@
 
 mod support;
 
-use slipwalk::Controller;
+use slipwalk::{Controller, Status};
 use slipwalk_can::candump::CandumpLog;
 use slipwalk_can::cia402::DriveState;
 use slipwalk_can::stop::{StartupError, StopReason};
@@ -227,6 +227,33 @@ fn speed_commands_over_can_change_the_walking_speed() {
     assert!((speed - 0.1).abs() < 0.05, "{speed} m/s over the last 4 s");
     assert!(rt.master.clock_mut().emulator.operator.is_empty());
     assert_eq!(rt.refused_speed_commands(), 1);
+}
+
+/// An operator's 0 over CAN stops the robot, which stands still, and 0.3 walks it off again.
+#[test]
+fn a_speed_command_of_zero_over_can_stops_the_robot_until_the_next_one() {
+    let mut rt = runtime(Faults::default(), None);
+    rt.master.clock_mut().emulator.operator = vec![(1500, 0.0), (3500, 0.3)];
+    let stop = AtomicBool::new(false);
+    rt.start_cycles();
+    // (cycle, status, hip x) at 5, 6.5 and 10 s.
+    let mut seen = Vec::new();
+    for k in 0..5000 {
+        rt.cycle(&stop).expect("a cycle");
+        if [2500, 3250, 4999].contains(&k) {
+            let x = rt.master.clock_mut().emulator.pose().1;
+            seen.push((k, rt.last.status, x));
+        }
+    }
+    let [(_, at_5, x_5), (_, at_6_5, x_6_5), (_, at_10, x_10)] = seen[..] else {
+        panic!("{seen:?}")
+    };
+    assert_eq!(
+        [at_5, at_6_5, at_10],
+        [Status::Standing, Status::Standing, Status::Walking]
+    );
+    assert!((x_6_5 - x_5).abs() < 0.005, "{seen:?}");
+    assert!(x_10 - x_6_5 > 0.5, "{seen:?}");
 }
 
 /// With `--features vcan`: the same start-up and 1 s of cycles over the kernel's vcan0, the
