@@ -152,7 +152,11 @@ def test_cosimulation_walks_20_s_without_falling(fmu_path, cosim, scene):
     assert r.distance > 0.5 * 0.3 * 20.0, r.distance
 
 
-@pytest.mark.parametrize("duration, changes", [(2.0, []), (4.0, [(1.5, 0.1), (3.0, 0.4)])])
+@pytest.mark.parametrize("duration, changes", [
+    (2.0, []),
+    (4.0, [(1.5, 0.1), (3.0, 0.4)]),
+    (5.5, [(1.5, 0.0), (3.5, 0.3)]),  # a stop, standing at 3 s, and a new start
+])
 def test_cosimulation_matches_slipwalk_walk(fmu_path, cosim, tmp_path, duration, changes):
     """The same ticks as `slipwalk walk --inprocess`, with the tunable speed changed between
     steps as `--speed-change` changes it."""
@@ -168,6 +172,8 @@ def test_cosimulation_matches_slipwalk_walk(fmu_path, cosim, tmp_path, duration,
     assert len(rows) == len(r.t) == round(duration / 0.002)
     speeds = {float(row["speed_desired"]) for row in rows}
     assert speeds == {0.3, *(v for _, v in changes)}, speeds
+    if (1.5, 0.0) in changes:
+        assert rows[1500]["status"] == "standing" and rows[-1]["status"] == "walking"
     # log.csv prints 6 decimals (±5e-7), so 1e-6 leaves at most 5e-7 of actual difference.
     worst = 0.0
     for k, row in enumerate(rows):
