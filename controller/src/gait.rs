@@ -41,10 +41,12 @@
 //!   after it, Eq. 5 uses the episode's gains and the swing foot a stiffer PD
 //!   ([`crate::push_episode`]).
 //! - **Stop** ([`crate::stop`]): with the desired speed 0 the commanded one ramps to
-//!   [`StopParams::approach_speed`], and a touchdown at [`StopParams::speeds`] makes its step
-//!   the last; its foot lands beyond the capture point, and on its contact the robot stands,
-//!   the CoM coming to rest at the capture point. A later speed > 0 starts the walk again from
-//!   the front foot.
+//!   [`StopParams::approach_speed`], and a touchdown at [`StopParams::speeds`] whose capture
+//!   point lies [`StopParams::capture_ahead`] ahead of the stance foot makes its step the last;
+//!   its foot lands beyond the capture point, and on its contact the robot stands, the CoM
+//!   coming to rest at the capture point. A later speed > 0 starts the walk again from the
+//!   front foot; a speed > 0 again before the last touchdown makes it a normal step. A speed
+//!   of 0 during the start-up push stands the robot again.
 //! - **Fault**: pitch or CoM height out of range, or a state the controller cannot use
 //!   ([`Gait::fault`]); the controller damps the joints until a reset.
 
@@ -60,7 +62,7 @@ use crate::slip::{
     ComReference, ComSample, LegMotion, SpringParams, StanceState, StepContext, StiffnessOptimizer,
     StiffnessSettings, TouchdownState, desired_touchdown,
 };
-use crate::stop::{Settle, StopParams};
+use crate::stop::{Settle, StopParams, capture_point};
 use crate::swing_foot::SwingFoot;
 use crate::wbc::{PointReference, WbcCommand};
 use nalgebra::Vector2;
@@ -326,7 +328,8 @@ pub struct Gait {
     step: Option<Step>,
     steps: u32,
     u: SpringParams,
-    /// The commanded speed of the next touchdown, ramped toward `speed`, m/s.
+    /// The commanded speed of the next touchdown, m/s: set by the start-up push, then ramped
+    /// toward `speed` (toward the stop's approach speed while `speed` is 0).
     commanded: f64,
     /// Steps of a push episode still to come, this one's included once it has begun.
     episode_left: u32,
@@ -467,6 +470,17 @@ impl Gait {
                 Some(double_support(com, self.stand_slopes))
             }
             Phase::Launch => {
+                // A speed of 0 during the start-up push: it stands again where the CoM comes
+                // to rest, if that is between the feet (else the push hands over and the
+                // stop's last step follows).
+                if self.speed == 0.0 {
+                    let omega = pendulum_omega(self.slip.gravity, terms, ground);
+                    let feet = terms.feet.map(|f| f.position.x);
+                    let (com, vx) = (terms.com.position, terms.com.velocity.x);
+                    if let Some(settle) = self.params.stop.settle(time, com, vx, omega, feet) {
+                        return Some(self.stand(time, settle));
+                    }
+                }
                 let accel = if self.launch_velocity < self.params.launch_speed.min(self.speed) {
                     self.params.launch_accel
                 } else {
@@ -498,19 +512,15 @@ impl Gait {
                 };
                 let ready = step.sample.time >= self.params.min_swing_fraction * self.slip.t_swing;
                 if ready && step.contact_ticks >= self.params.contact_debounce {
-                    if step.last && !step.recovering {
+                    if step.last && !step.recovering && self.speed == 0.0 {
                         let omega = pendulum_omega(self.slip.gravity, terms, step.foot.y);
                         let feet = terms.feet.map(|f| f.position.x);
                         let (com, vx) = (terms.com.position, terms.com.velocity.x);
                         let stop = self.params.stop;
                         if let Some(settle) = stop.settle(time, com, vx, omega, feet) {
-                            let (stance, old) = (step.stance.other(), step.foot);
-                            return Some(self.stand(
-                                time,
-                                settle,
-                                terms.foot(stance).position,
-                                old,
-                            ));
+                            let old = step.foot;
+                            self.stand_slopes = self.terrain.step(terms.foot(swing).position, old);
+                            return Some(self.stand(time, settle));
                         }
                     }
                     if !self.begin_step(swing, terms) {
@@ -555,20 +565,12 @@ impl Gait {
         self.duration = first_duration(&self.slip);
     }
 
-    /// The last step's touchdown on `foot` ([`crate::stop`]): both feet in stance, the CoM
-    /// coming to rest, the friction cones keeping to the slopes `foot` shows after `old`; the
-    /// walk may start again after [`StopParams::settle_time`] and [`GaitParams::stand_time`].
-    fn stand(
-        &mut self,
-        time: f64,
-        settle: Settle,
-        foot: Vector2<f64>,
-        old: Vector2<f64>,
-    ) -> WbcCommand {
+    /// Both feet in stance after a stop ([`crate::stop`]), the CoM coming to rest; the walk may
+    /// start again after [`StopParams::rest_time`] and [`GaitParams::stand_time`].
+    fn stand(&mut self, time: f64, settle: Settle) -> WbcCommand {
         self.hold = settle.at(f64::INFINITY).position;
-        self.since = time + self.params.stop.settle_time;
+        self.since = time + self.params.stop.rest_time;
         self.settle = Some(settle);
-        self.stand_slopes = self.terrain.step(foot, old);
         self.step = None;
         self.phase = Phase::Standing;
         double_support(settle.at(time), self.stand_slopes)
@@ -614,7 +616,7 @@ impl Gait {
         self.commanded += (goal - self.commanded).clamp(-ramp, ramp);
         let target = self.commanded;
         let omega = pendulum_omega(self.slip.gravity, terms, foot.y);
-        let capture = com.x + v.x / omega - foot.x;
+        let capture = capture_point(com.x, v.x, omega) - foot.x;
         let last = stopping && !episode && self.params.stop.begins_last_step(v.x, capture);
         let change = self.params.max_speed_change;
         let reachable = v.x + (target - v.x).clamp(-change, change);
@@ -729,7 +731,7 @@ impl Gait {
             .law
             .zeta(&StanceState::new(rel.x, rel.y, vx, v.y), s.time);
         let mut landing = (terms.com.position.x + zeta, v.x);
-        if step.last && !step.recovering {
+        if step.last && !step.recovering && self.speed == 0.0 {
             let omega = pendulum_omega(self.slip.gravity, terms, step.foot.y);
             let x = self
                 .params
@@ -834,8 +836,14 @@ mod tests {
     /// The model at models/biped.xml's `walk_start` pose, pitched by `pitch`, the body
     /// translating forward at `vx`.
     fn moving(pitch: f64, vx: f64) -> ModelTerms {
+        posed([-0.512, -0.253], pitch, vx)
+    }
+
+    /// [`moving`] with the hips at `hips` [right, left] (`walk_start`'s swapped puts the left
+    /// foot ahead).
+    fn posed(hips: [f64; 2], pitch: f64, vx: f64) -> ModelTerms {
         let model = RobotModel::new(&RobotParams::table2()).unwrap();
-        let q = Vector7::from([0.0, 0.46, pitch, -0.512, 0.765, -0.253, 0.765]);
+        let q = Vector7::from([0.0, 0.46, pitch, hips[0], 0.765, hips[1], 0.765]);
         let mut qd = Vector7::zeros();
         qd[crate::model::dof::X] = vx;
         model.terms(&q, &qd).unwrap()
@@ -927,6 +935,89 @@ mod tests {
         g.update(start, [true, true], &moving(0.0, v));
         assert_eq!(g.phase(), Phase::Step(Foot::Right));
         (g, start)
+    }
+
+    #[test]
+    fn a_speed_of_0_makes_a_step_the_last_whose_touchdown_stands_the_robot() {
+        let (mut g, start) = first_step();
+        // `first_step` hands over far above the desired speed: start from a calm step.
+        let step = g.step.as_mut().unwrap();
+        (step.recovering, step.pushed) = (false, false);
+        g.set_speed(0.0);
+        let t = |k: u32| start + 0.002 * f64::from(k);
+        // The first step's swing (left) lands at 0.15 m/s: the step on the left foot is the
+        // last. It goes on at 0.05 m/s, the capture point 2.3 cm short of the right foot.
+        let mut k = 1;
+        while g.phase() == Phase::Step(Foot::Right) {
+            g.update(t(k), [true, true], &moving(0.0, 0.15)).unwrap();
+            k += 1;
+        }
+        let v = 0.05;
+        let calm = moving(0.0, v);
+        assert_eq!(g.phase(), Phase::Step(Foot::Left));
+        assert!(g.step.unwrap().last);
+        // Its foot aims 5 cm beyond the capture point: held there once the landing time passes.
+        let left = calm.foot(Foot::Left).position;
+        let omega = (9.81 / (calm.com.position.y - left.y)).sqrt();
+        let aim = calm.com.position.x + v / omega + 0.05;
+        while !g.late() {
+            g.update(t(k), [false, true], &calm).unwrap();
+            k += 1;
+        }
+        g.update(t(k), [false, true], &calm).unwrap();
+        let landing = g.step.unwrap().landing_x.unwrap();
+        assert!((landing - aim).abs() < 1e-12, "{landing} vs {aim}");
+        // The right foot's contact: the robot stands, the CoM coming to rest at ξ.
+        for _ in 0..2 {
+            k += 1;
+            g.update(t(k), [true, true], &calm).unwrap();
+        }
+        assert_eq!(g.phase(), Phase::Standing);
+        let stood = t(k);
+        let cmd = g.update(t(k + 1), [true, true], &calm).unwrap();
+        assert_eq!((cmd.stance, cmd.swing), ([true, true], None));
+        assert!((cmd.com.velocity.x - v * (-omega * 0.002).exp()).abs() < 1e-12);
+        let rest = g.update(stood + 5.0, [true, true], &calm).unwrap().com;
+        assert!((rest.position.x - (calm.com.position.x + v / omega)).abs() < 1e-6);
+        assert!(rest.velocity.x.abs() < 1e-9);
+        // A new speed walks it off from the front foot, here the left, after the rest and
+        // the stand time; the next step is no last one.
+        g.set_speed(0.3);
+        let ahead = posed([-0.253, -0.512], 0.0, 0.0);
+        let params = GaitParams::default();
+        let relaunch = stood + params.stop.rest_time + params.stand_time;
+        g.update(relaunch - 0.002, [true, true], &ahead).unwrap();
+        assert_eq!(g.phase(), Phase::Standing);
+        g.update(relaunch + 0.002, [true, true], &ahead).unwrap();
+        assert_eq!(g.phase(), Phase::Launch);
+        let to_front = ahead.foot(Foot::Left).position.x - ahead.com.position.x;
+        let fast = posed(
+            [-0.253, -0.512],
+            0.0,
+            to_front / (0.3 * SlipParams::walking_robot().foot.k_v),
+        );
+        g.update(relaunch + 0.004, [true, true], &fast).unwrap();
+        assert_eq!(g.phase(), Phase::Step(Foot::Left));
+        assert!(!g.step.unwrap().last);
+        // Reset forgets the stop.
+        g.reset();
+        assert!(g.settle.is_none() && g.stand_slopes == [0.0; 2]);
+    }
+
+    #[test]
+    fn a_speed_of_0_during_the_start_up_push_stands_the_robot_again() {
+        let mut g = gait(0.3);
+        let still = terms(0.0);
+        let mut k = 0;
+        while g.phase() != Phase::Launch {
+            g.update(0.002 * f64::from(k), [true, true], &still)
+                .unwrap();
+            k += 1;
+        }
+        g.set_speed(0.0);
+        let cmd = g.update(0.002 * f64::from(k), [true, true], &moving(0.0, 0.05));
+        assert_eq!(g.phase(), Phase::Standing);
+        assert!((cmd.unwrap().com.velocity.x - 0.05).abs() < 1e-12);
     }
 
     #[test]

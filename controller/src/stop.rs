@@ -1,10 +1,10 @@
 //! Coming to a stop (our addition: the paper's robot never stops). Once the desired speed is
 //! 0, the robot walks at [`StopParams::approach_speed`], and the first touchdown with a CoM
-//! speed in [`StopParams::speeds`] and the capture point ξ = x + v_x/ω (ω = √(g/h), the
-//! linear inverted pendulum's) at least [`StopParams::capture_ahead`] ahead of the new stance
-//! foot begins the last step: the CoM will pass over that foot. Its swing
-//! foot lands [`StopParams::margin`] beyond the capture point: with both feet down the CoM comes to rest at ξ, the zero-moment
-//! point held there, x(t) = ξ − (v₀/ω) e^{−ωt} ([`Settle`]). A point-footed robot can move its
+//! speed in [`StopParams::speeds`] and the capture point ξ = x + v_x/ω ([`capture_point`])
+//! at least [`StopParams::capture_ahead`] ahead of the new stance foot begins the last step:
+//! the CoM will pass over that foot. Its swing foot lands [`StopParams::margin`] beyond the
+//! capture point: with both feet down the CoM comes to rest at ξ, the zero-moment point held
+//! there, x(t) = ξ − (v₀/ω) e^{−ωt} ([`Settle`]). A point-footed robot can move its
 //! CoM in double support only by letting it fall toward the zero-moment point, so a stop that
 //! asked the CoM back to the feet's midpoint from above one of them could only rock it from
 //! foot to foot, and it needs some speed for ξ to lie inside the feet. When the touchdown
@@ -12,6 +12,12 @@
 
 use crate::wbc::PointReference;
 use nalgebra::Vector2;
+
+/// The linear inverted pendulum's capture point ξ = x + v_x/ω of a CoM at `x` moving at `vx`,
+/// with ω = √(g/h): where a zero-moment point held there brings the CoM to rest.
+pub fn capture_point(x: f64, vx: f64, omega: f64) -> f64 {
+    x + vx / omega
+}
 
 /// The stop's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,7 +36,7 @@ pub struct StopParams {
     pub edge: f64,
     /// Time the CoM is given to come to rest before a new walk may start (then after
     /// `GaitParams::stand_time`), s.
-    pub settle_time: f64,
+    pub rest_time: f64,
 }
 
 impl Default for StopParams {
@@ -41,12 +47,26 @@ impl Default for StopParams {
             approach_speed: 0.2,
             margin: 0.05,
             edge: 0.02,
-            settle_time: 0.5,
+            rest_time: 0.5,
         }
     }
 }
 
 impl StopParams {
+    /// The settings for a robot `length` times as tall (dynamic similarity: distances scale
+    /// with the length, speeds and times with its square root).
+    pub fn scaled(&self, length: f64) -> Self {
+        let time = length.sqrt();
+        Self {
+            speeds: self.speeds.map(|v| v * time),
+            capture_ahead: self.capture_ahead * length,
+            approach_speed: self.approach_speed * time,
+            margin: self.margin * length,
+            edge: self.edge * length,
+            rest_time: self.rest_time * time,
+        }
+    }
+
     /// Checks that every value is finite and non-negative, the speeds in order and around the
     /// approach speed, the margin above the edge.
     pub fn validate(&self) -> Result<(), String> {
@@ -57,7 +77,7 @@ impl StopParams {
             self.capture_ahead,
             self.margin,
             self.edge,
-            self.settle_time,
+            self.rest_time,
         ];
         if values.iter().all(|v| v.is_finite() && *v >= 0.0)
             && (low..high).contains(&self.approach_speed)
@@ -66,7 +86,8 @@ impl StopParams {
             Ok(())
         } else {
             Err(format!(
-                "needs finite values >= 0, speeds[0] <= approach_speed < speeds[1] and margin > edge, got {self:?}"
+                "needs finite values >= 0, speeds[0] <= approach_speed < speeds[1] and \
+                 margin > edge, got {self:?}"
             ))
         }
     }
@@ -79,7 +100,7 @@ impl StopParams {
 
     /// Where the last foot lands for a CoM at `x` moving at `vx`, with `omega` = √(g/h).
     pub fn last_foothold(&self, x: f64, vx: f64, omega: f64) -> f64 {
-        x + vx / omega + self.margin
+        capture_point(x, vx, omega) + self.margin
     }
 
     /// The rest at the last touchdown, if the capture point lies between the feet at `feet`
@@ -117,7 +138,7 @@ pub struct Settle {
 impl Settle {
     /// Where the CoM comes to rest, x (m).
     pub fn rest_x(&self) -> f64 {
-        self.from.x + self.vx / self.omega
+        capture_point(self.from.x, self.vx, self.omega)
     }
 
     /// The CoM reference at `time`.
@@ -157,7 +178,7 @@ mod tests {
             },
             StopParams { margin: 0.01, ..p },
             StopParams {
-                settle_time: f64::NAN,
+                rest_time: f64::NAN,
                 ..p
             },
         ] {

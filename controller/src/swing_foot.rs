@@ -34,7 +34,7 @@ pub struct SwingFoot {
 }
 
 /// Minimum-jerk blend s ↦ 10s³ − 15s⁴ + 6s⁵ and its first two derivatives in s.
-pub(crate) fn blend(s: f64) -> [f64; 3] {
+fn blend(s: f64) -> [f64; 3] {
     [
         s * s * s * (10.0 + s * (-15.0 + 6.0 * s)),
         30.0 * s * s * (1.0 - s) * (1.0 - s),
