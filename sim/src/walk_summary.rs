@@ -9,6 +9,8 @@
 //!   (`--speed`, or the last `--speed-change`); the first [`STARTUP_STEPS`] touchdowns from the
 //!   tick the speed in force changed are its ramp and do not count either.
 //! - `desired_speed_mps`: `--speed`, the desired speed until the first of `speed_changes`.
+//! - `stood_s`: the stops, [from, to] s: each time the robot stood after walking (a speed of 0,
+//!   `slipwalk::stop`), from that tick to the next step or the end.
 //! - `max_spring_length_m`: max true |CoM − stance foot centre| while a stance foot is set;
 //!   `max_spring_length_estimate_m` the same from the controller's diagnostics.
 //! - `ks_mean_npm`, `b_mean_nspm`: means over touchdowns of the parameters chosen there.
@@ -30,6 +32,7 @@ use crate::speed_change::SpeedChange;
 use crate::stats::{self, Spread};
 use crate::walk::{StepRecord, TickRecord, WalkOptions};
 use crate::walk_video::VideoStats;
+use slipwalk::Status;
 
 /// Touchdowns of the start-up (§4.1).
 pub const STARTUP_STEPS: usize = 3;
@@ -71,6 +74,7 @@ pub struct Summary {
     pub noise: Option<NoiseSummary>,
     pub pushes: Vec<Push>,
     pub speed_changes: Vec<SpeedChange>,
+    pub stood_s: Vec<[f64; 2]>,
     pub qp: &'static str,
     /// The CoM velocity Eq. 5 read: "measured" (§4.1) or "predicted".
     pub placement: &'static str,
@@ -101,6 +105,24 @@ fn max_of(values: impl Iterator<Item = f64>) -> Option<f64> {
 fn spring_length(t: &TickRecord) -> Option<f64> {
     let foot = t.truth.feet[t.diagnostics.stance? as usize];
     Some((t.truth.com[0] - foot[0]).hypot(t.truth.com[1] - foot[1]))
+}
+
+/// The intervals, [from, to] s, in which the robot stood after walking.
+fn stops(ticks: &[TickRecord]) -> Vec<[f64; 2]> {
+    let end = ticks.last().map_or(0.0, |t| t.time);
+    let mut stops: Vec<[f64; 2]> = Vec::new();
+    for pair in ticks.windows(2) {
+        match (pair[0].status, pair[1].status) {
+            (Status::Walking, Status::Standing) => stops.push([pair[1].time, end]),
+            (Status::Standing, Status::Walking) => {
+                if let Some(stop) = stops.last_mut() {
+                    stop[1] = pair[1].time;
+                }
+            }
+            _ => {}
+        }
+    }
+    stops
 }
 
 pub fn summarize(f: &RunFacts) -> Summary {
@@ -174,6 +196,7 @@ pub fn summarize(f: &RunFacts) -> Summary {
         noise: f.sigmas.map(|(seed, sigmas)| NoiseSummary { seed, sigmas }),
         pushes: f.options.pushes.clone(),
         speed_changes: f.options.speed_changes.clone(),
+        stood_s: stops(f.ticks),
         qp: f.options.qp.name(),
         placement: f.options.placement.as_str(),
         video: None,
@@ -193,6 +216,16 @@ impl Summary {
         } else {
             format!("{:.2} m/s ({})", self.desired_speed_mps, each.join(", "))
         }
+    }
+
+    /// Each stop as "stood 4.37–7.16 s".
+    fn stops(&self) -> String {
+        let each: Vec<String> = self
+            .stood_s
+            .iter()
+            .map(|[a, b]| format!("stood {a:.2}–{b:.2} s"))
+            .collect();
+        each.join(", ")
     }
 
     /// The summary as a short table for a terminal (`slipwalk walk`, `cargo xtask demo`).
@@ -216,7 +249,7 @@ impl Summary {
             (Some(reason), Some(t)) => format!("FELL at {t:.2} s ({reason:?})"),
             _ => format!("walked {:.1} s without falling", self.duration_s),
         };
-        [
+        let mut lines = vec![
             format!(
                 "slipwalk walk: {} ({} robot, qp {}, {} placement)",
                 self.scene, self.robot, self.qp, self.placement
@@ -242,7 +275,10 @@ impl Summary {
             format!("  HQP                {}{failures}", us(&self.hqp_us)),
             format!("  Eq. 7 optimization {}", us(&self.stiffness_us)),
             format!("  realtime factor    {:.1}", self.realtime_factor),
-        ]
-        .join("\n")
+        ];
+        if !self.stood_s.is_empty() {
+            lines.insert(5, format!("  stops              {}", self.stops()));
+        }
+        lines.join("\n")
     }
 }

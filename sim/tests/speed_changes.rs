@@ -207,6 +207,14 @@ fn a_speed_of_zero_stops_the_robot_and_a_new_speed_starts_it_again() {
     assert_eq!(stopping.len(), 1, "{stopping:?}");
     assert!(ticks(&run, 4.5, 7.0).all(|t| t.status == slipwalk::Status::Standing));
     assert_standing_at_rest(&run, 5.5, 7.0);
+    // summary.json's stop: from the last touchdown to the new start's first step.
+    let [[from, to]] = run.summary.stood_s[..] else {
+        panic!("{:?}", run.summary.stood_s)
+    };
+    assert!(
+        (4.1..4.6).contains(&from) && (7.0..7.5).contains(&to),
+        "{from}–{to} s"
+    );
     let v = touchdown_speeds(&run, 9.0, 12.0);
     assert!(v.len() >= 12, "{v:?}");
     assert!(v.iter().all(|v| (v - 0.3).abs() <= 0.05), "{v:?}");
