@@ -4,6 +4,8 @@
 //!
 //! Each tick turns the estimated state into a [`WbcCommand`]:
 //! - **Standing**: both feet in stance, the CoM held where it is (after a stop: coming to rest).
+//!   A push that takes the capture point to a foot or beyond makes that foot the stance foot of
+//!   a step, as a touchdown would; with the desired speed 0 the robot then stops again.
 //! - **Launch**: still in double support, the CoM accelerates forward at
 //!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front foot
 //!   is [`GaitParams::launch_handover`]·K_vx·v ahead of the CoM, that is the first
@@ -456,6 +458,12 @@ impl Gait {
         let dt = self.slip.dt;
         match self.phase {
             Phase::Standing => {
+                if let Some(stance) = self.pushed_off(terms, ground) {
+                    self.start_walk(terms);
+                    return self
+                        .begin_step(stance, terms)
+                        .then(|| self.step_command(terms));
+                }
                 if self.speed > 0.0 && time - self.since >= self.params.stand_time {
                     self.start_walk(terms);
                 }
@@ -543,6 +551,27 @@ impl Gait {
                 Some(self.step_command(terms))
             }
             Phase::Fault => None,
+        }
+    }
+
+    /// While standing, the foot to step off from after a push: the front one once the capture
+    /// point reaches it, the back one likewise. Double support holds a point-footed robot's CoM
+    /// only while the capture point lies between the feet.
+    fn pushed_off(&self, terms: &ModelTerms, ground: f64) -> Option<Foot> {
+        let omega = pendulum_omega(self.slip.gravity, terms, ground);
+        let xi = capture_point(terms.com.position.x, terms.com.velocity.x, omega);
+        let [right, left] = Foot::BOTH.map(|f| terms.foot(f).position.x);
+        let (back, front) = if right >= left {
+            (Foot::Left, Foot::Right)
+        } else {
+            (Foot::Right, Foot::Left)
+        };
+        if xi >= terms.foot(front).position.x {
+            Some(front)
+        } else if xi <= terms.foot(back).position.x {
+            Some(back)
+        } else {
+            None
         }
     }
 
@@ -1002,6 +1031,23 @@ mod tests {
         // Reset forgets the stop.
         g.reset();
         assert!(g.settle.is_none() && g.stand_slopes == [0.0; 2]);
+    }
+
+    #[test]
+    fn a_push_that_takes_the_capture_point_to_a_foot_steps_off_it() {
+        // At rest the CoM stands 3.4 cm behind the right (front) foot and 8.6 cm ahead of the
+        // left: ξ = x + v/ω reaches the right foot at 0.17 m/s, the left at −0.43 m/s.
+        for (v, phase) in [
+            (0.1, Phase::Standing),
+            (-0.4, Phase::Standing),
+            (0.2, Phase::Step(Foot::Right)),
+            (-0.5, Phase::Step(Foot::Left)),
+        ] {
+            let mut g = gait(0.0);
+            g.update(0.0, [true, true], &terms(0.0)).unwrap();
+            g.update(0.002, [true, true], &moving(0.0, v)).unwrap();
+            assert_eq!(g.phase(), phase, "{v} m/s");
+        }
     }
 
     #[test]

@@ -1,9 +1,10 @@
 //! `--speed-change T,V` (`WalkOptions::speed_changes`): the runner hands each change to the
 //! walker on the first tick at or after its time, records the desired speed in force, judges
 //! touchdowns against it, and the controller follows it in MuJoCo (through the plugin as well:
-//! plugin_vs_inprocess.rs).
+//! plugin_vs_inprocess.rs); at 0 it stops, and a standing robot steps when pushed.
 
 use slipwalk::{Actuation, Sensors};
+use slipwalk_sim::push::Push;
 use slipwalk_sim::scene;
 use slipwalk_sim::speed_change::SpeedChange;
 use slipwalk_sim::walk::{self, Driver, WalkOptions, WalkRun};
@@ -252,4 +253,26 @@ fn the_robot_stops_and_starts_again_on_the_ramps() {
         assert!(feet.iter().any(|f| ground.contains(&f[0])), "{feet:?}");
     }
     assert!(run.summary.distance_m > 3.0, "{}", run.summary.distance_m);
+}
+
+/// A robot standing at the speed 0 that is pushed ±3 N·s steps (the capture point reached a
+/// foot) and stands again at rest. Before, any push of 1 N·s or more toppled it.
+#[test]
+fn a_pushed_standing_robot_steps_and_stands_again() {
+    for impulse in [3.0, -3.0] {
+        let options = WalkOptions {
+            driver: Driver::InProcess,
+            speed: 0.0,
+            pushes: vec![Push {
+                time: 2.0,
+                impulse,
+                duration: 0.1,
+            }],
+            ..flat(Vec::new(), 7.0)
+        };
+        let run = walk::run(&options).unwrap();
+        assert!(!run.summary.fell, "{impulse}: {:?}", run.summary.fall_reason);
+        assert!(!run.steps.is_empty(), "{impulse}: no step");
+        assert_standing_at_rest(&run, 6.0, 7.0);
+    }
 }
