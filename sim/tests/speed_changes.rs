@@ -271,7 +271,11 @@ fn a_pushed_standing_robot_steps_and_stands_again() {
             ..flat(Vec::new(), 7.0)
         };
         let run = walk::run(&options).unwrap();
-        assert!(!run.summary.fell, "{impulse}: {:?}", run.summary.fall_reason);
+        assert!(
+            !run.summary.fell,
+            "{impulse}: {:?}",
+            run.summary.fall_reason
+        );
         assert!(!run.steps.is_empty(), "{impulse}: no step");
         assert_standing_at_rest(&run, 6.0, 7.0);
     }
