@@ -482,10 +482,8 @@ impl Gait {
                 // to rest, if that is between the feet (else the push hands over and the
                 // stop's last step follows).
                 if self.speed == 0.0 {
-                    let omega = pendulum_omega(self.slip.gravity, terms, ground);
-                    let feet = terms.feet.map(|f| f.position.x);
-                    let (com, vx) = (terms.com.position, terms.com.velocity.x);
-                    if let Some(settle) = self.params.stop.settle(time, com, vx, omega, feet) {
+                    let gravity = self.slip.gravity;
+                    if let Some(settle) = rest(&self.params.stop, gravity, time, terms, ground) {
                         return Some(self.stand(time, settle));
                     }
                 }
@@ -521,12 +519,8 @@ impl Gait {
                 let ready = step.sample.time >= self.params.min_swing_fraction * self.slip.t_swing;
                 if ready && step.contact_ticks >= self.params.contact_debounce {
                     if step.last && !step.recovering && self.speed == 0.0 {
-                        let omega = pendulum_omega(self.slip.gravity, terms, step.foot.y);
-                        let feet = terms.feet.map(|f| f.position.x);
-                        let (com, vx) = (terms.com.position, terms.com.velocity.x);
-                        let stop = self.params.stop;
-                        if let Some(settle) = stop.settle(time, com, vx, omega, feet) {
-                            let old = step.foot;
+                        let (stop, gravity, old) = (self.params.stop, self.slip.gravity, step.foot);
+                        if let Some(settle) = rest(&stop, gravity, time, terms, old.y) {
                             self.stand_slopes = self.terrain.step(terms.foot(swing).position, old);
                             return Some(self.stand(time, settle));
                         }
@@ -839,6 +833,21 @@ fn stance_mask(foot: Foot) -> [bool; 2] {
 /// The linear inverted pendulum's ω = √(g/h) for the CoM above the ground at `ground`, 1/s.
 fn pendulum_omega(gravity: f64, terms: &ModelTerms, ground: f64) -> f64 {
     (gravity / (terms.com.position.y - ground)).sqrt()
+}
+
+/// The stop's rest ([`StopParams::settle`]) from the estimated CoM above `ground`, if its
+/// capture point lies between the feet.
+fn rest(
+    stop: &StopParams,
+    gravity: f64,
+    time: f64,
+    terms: &ModelTerms,
+    ground: f64,
+) -> Option<Settle> {
+    let omega = pendulum_omega(gravity, terms, ground);
+    let feet = terms.feet.map(|f| f.position.x);
+    let (com, vx) = (terms.com.position, terms.com.velocity.x);
+    stop.settle(time, com, vx, omega, feet)
 }
 
 /// The predicted duration of a walk's first step, before a return map has run, s.
