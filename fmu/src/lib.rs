@@ -12,6 +12,8 @@
 pub mod export;
 pub mod ffi_types;
 pub mod instance;
+#[path = "../../sim/src/markup_escape.rs"]
+mod markup_escape;
 pub mod model_description;
 pub mod package;
 pub mod slave;

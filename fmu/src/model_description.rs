@@ -4,6 +4,7 @@
 
 use std::fmt::Write as _;
 
+use crate::markup_escape::escape;
 use crate::slave::CONTROL_PERIOD;
 use crate::variables::{Kind, Parameters, Slot, UNITS, VARIABLES};
 
@@ -50,13 +51,6 @@ pub fn guid() -> String {
         &hex[16..20],
         &hex[20..32]
     )
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// The `<Real/>`/`<Integer/>`/`<Boolean/>` element of a variable.

@@ -9,6 +9,7 @@ pub mod frame_overlay;
 pub mod gif_writer;
 pub mod ground_truth;
 pub mod margins;
+pub mod markup_escape;
 pub mod measurement;
 pub mod model_load;
 pub mod name_binding;

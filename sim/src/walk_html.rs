@@ -8,19 +8,13 @@ use base64::Engine as _;
 use base64::engine::general_purpose::STANDARD;
 use slipwalk::model::Foot;
 
+use crate::markup_escape::escape;
 use crate::walk::WalkRun;
 
 /// A PNG figure for the page: its caption and bytes.
 pub struct Figure<'a> {
     pub caption: &'a str,
     pub png: &'a [u8],
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 fn number(v: f64) -> String {
