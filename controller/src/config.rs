@@ -168,6 +168,7 @@ impl Config {
         gait.push_episode.gains.k_v *= time;
         gait.push_episode.gains.k_p *= time;
         gait.push_episode.speed_error *= time;
+        gait.launch_pushed_back *= time;
         gait.stop = gait.stop.scaled(length);
         Self {
             robot,

@@ -10,7 +10,9 @@
 //!   [`GaitParams::launch_accel`] to [`GaitParams::launch_speed`]; when the front foot
 //!   is [`GaitParams::launch_handover`]·K_vx·v ahead of the CoM, that is the first
 //!   "touchdown": the front foot (the right one in the standing pose) becomes the stance foot
-//!   and the other leg starts its swing.
+//!   and the other leg starts its swing. A push back during it stands the robot again
+//!   ([`GaitParams::launch_pushed_back`]), or, with the capture point at the back foot, makes
+//!   that foot the stance foot of a step.
 //! - **Step**: single support on the stance foot; the CoM follows the SLIP reference of the
 //!   current spring `u` ([`ComReference`]); the swing foot follows [`SwingFoot`] to Eq. 5's
 //!   ζ_x, computed every tick from the *estimated* velocity (§4.1; or the one predicted for
@@ -86,6 +88,11 @@ pub struct GaitParams {
     /// 0.19 m/s instead of slowing to 0.10 (flat, 0.3 m/s: the 4th touchdown at 0.28 m/s, was
     /// 0.22).
     pub launch_handover: f64,
+    /// A CoM this much slower than the start-up push's reference has been pushed back, m/s:
+    /// the robot stands again and starts over (the push's reference would pull it over the
+    /// front foot and the back foot unloads it). Backward pushes of 1–5 N·s during the
+    /// start-up push on `flat`: 79 of 90 runs walk on, against 28 without it.
+    pub launch_pushed_back: f64,
     /// Change of the commanded speed per step, m/s: from the start-up push's speed to the
     /// desired one (§4.1: "accelerated to 0.3 m/s in three steps").
     pub speed_ramp: f64,
@@ -153,6 +160,7 @@ impl Default for GaitParams {
             launch_accel: 1.0,
             launch_speed: 0.2,
             launch_handover: 0.45,
+            launch_pushed_back: 0.25,
             speed_ramp: 0.1,
             max_speed_change: 0.05,
             min_swing_fraction: 0.5,
@@ -201,6 +209,7 @@ impl GaitParams {
         let ranges = [
             ("stand_time", self.stand_time, unbounded),
             ("launch_handover", self.launch_handover, unbounded),
+            ("launch_pushed_back", self.launch_pushed_back, unbounded),
             ("max_speed_change", self.max_speed_change, unbounded),
             ("min_swing_fraction", self.min_swing_fraction, 1.0),
             ("late_com_speed", self.late_com_speed, unbounded),
@@ -478,14 +487,22 @@ impl Gait {
                 Some(double_support(com, self.stand_slopes))
             }
             Phase::Launch => {
-                // A speed of 0 during the start-up push: it stands again where the CoM comes
-                // to rest, if that is between the feet (else the push hands over and the
-                // stop's last step follows).
-                if self.speed == 0.0 {
+                // A speed of 0, or a push back, during the start-up push: it stands again
+                // where the CoM comes to rest, if that is between the feet (else the push
+                // hands over and the stop's last step follows, or the back foot steps).
+                let pushed_back =
+                    terms.com.velocity.x < self.launch_velocity - self.params.launch_pushed_back;
+                if self.speed == 0.0 || pushed_back {
                     let gravity = self.slip.gravity;
                     if let Some(settle) = rest(&self.params.stop, gravity, time, terms, ground) {
                         return Some(self.stand(time, settle));
                     }
+                }
+                // A push back during it: the back foot's step, as from standing.
+                if let Some(back) = self.pushed_off(terms, ground).filter(|&f| f != self.front) {
+                    return self
+                        .begin_step(back, terms)
+                        .then(|| self.step_command(terms));
                 }
                 let accel = if self.launch_velocity < self.params.launch_speed.min(self.speed) {
                     self.params.launch_accel
@@ -1073,6 +1090,29 @@ mod tests {
         let cmd = g.update(0.002 * f64::from(k), [true, true], &moving(0.0, 0.05));
         assert_eq!(g.phase(), Phase::Standing);
         assert!((cmd.unwrap().com.velocity.x - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_push_back_during_the_start_up_push_stands_the_robot_or_steps_back() {
+        // ξ reaches the left (back) foot at −0.43 m/s (above); the start-up push's reference
+        // is still slow here (under 0.05 m/s).
+        for (v, phase) in [
+            (-0.1, Phase::Launch),
+            (-0.3, Phase::Standing),
+            (-0.5, Phase::Step(Foot::Left)),
+        ] {
+            let mut g = gait(0.3);
+            let still = terms(0.0);
+            let mut k = 0;
+            while g.phase() != Phase::Launch {
+                g.update(0.002 * f64::from(k), [true, true], &still)
+                    .unwrap();
+                k += 1;
+            }
+            g.update(0.002 * f64::from(k), [true, true], &moving(0.0, v))
+                .unwrap();
+            assert_eq!(g.phase(), phase, "{v} m/s");
+        }
     }
 
     #[test]

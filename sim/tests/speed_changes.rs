@@ -280,3 +280,31 @@ fn a_pushed_standing_robot_steps_and_stands_again() {
         assert_standing_at_rest(&run, 6.0, 7.0);
     }
 }
+
+/// A push back during the start-up push (0.5–0.7 s at 0.3 m/s): at −2 N·s the robot stands
+/// again and starts over, at −4 N·s its back foot steps; either way it walks on at the
+/// desired speed. Before, both fell within 0.5 s (the start-up push's reference pulled the
+/// CoM forward while the front foot unloaded).
+#[test]
+fn a_push_back_during_the_start_up_push_stands_or_steps_back_and_the_walk_goes_on() {
+    for impulse in [-2.0, -4.0] {
+        let options = WalkOptions {
+            driver: Driver::InProcess,
+            pushes: vec![Push {
+                time: 0.6,
+                impulse,
+                duration: 0.1,
+            }],
+            ..flat(Vec::new(), 6.0)
+        };
+        let run = walk::run(&options).unwrap();
+        let s = &run.summary;
+        assert!(!s.fell, "{impulse}: {:?}", s.fall_reason);
+        let late = touchdown_speeds(&run, 4.0, 6.0);
+        assert!(late.len() >= 6, "{impulse}: {late:?}");
+        assert!(
+            late.iter().all(|v| (v - 0.3).abs() < 0.05),
+            "{impulse}: {late:?}"
+        );
+    }
+}
