@@ -1076,8 +1076,8 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_speed_of_0_during_the_start_up_push_stands_the_robot_again() {
+    /// A gait at 0.3 m/s standing still until its start-up push began; the next tick's time.
+    fn launched() -> (Gait, f64) {
         let mut g = gait(0.3);
         let still = terms(0.0);
         let mut k = 0;
@@ -1086,8 +1086,14 @@ mod tests {
                 .unwrap();
             k += 1;
         }
+        (g, 0.002 * f64::from(k))
+    }
+
+    #[test]
+    fn a_speed_of_0_during_the_start_up_push_stands_the_robot_again() {
+        let (mut g, t) = launched();
         g.set_speed(0.0);
-        let cmd = g.update(0.002 * f64::from(k), [true, true], &moving(0.0, 0.05));
+        let cmd = g.update(t, [true, true], &moving(0.0, 0.05));
         assert_eq!(g.phase(), Phase::Standing);
         assert!((cmd.unwrap().com.velocity.x - 0.05).abs() < 1e-12);
     }
@@ -1101,16 +1107,8 @@ mod tests {
             (-0.3, Phase::Standing),
             (-0.5, Phase::Step(Foot::Left)),
         ] {
-            let mut g = gait(0.3);
-            let still = terms(0.0);
-            let mut k = 0;
-            while g.phase() != Phase::Launch {
-                g.update(0.002 * f64::from(k), [true, true], &still)
-                    .unwrap();
-                k += 1;
-            }
-            g.update(0.002 * f64::from(k), [true, true], &moving(0.0, v))
-                .unwrap();
+            let (mut g, t) = launched();
+            g.update(t, [true, true], &moving(0.0, v)).unwrap();
             assert_eq!(g.phase(), phase, "{v} m/s");
         }
     }

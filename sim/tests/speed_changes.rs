@@ -255,22 +255,27 @@ fn the_robot_stops_and_starts_again_on_the_ramps() {
     assert!(run.summary.distance_m > 3.0, "{}", run.summary.distance_m);
 }
 
+/// `duration` s on `flat` in process at `speed`, pushed by `impulse` N·s over 0.1 s from `time`.
+fn pushed_on_flat(speed: f64, time: f64, impulse: f64, duration: f64) -> WalkRun {
+    let options = WalkOptions {
+        driver: Driver::InProcess,
+        speed,
+        pushes: vec![Push {
+            time,
+            impulse,
+            duration: 0.1,
+        }],
+        ..flat(Vec::new(), duration)
+    };
+    walk::run(&options).unwrap()
+}
+
 /// A robot standing at the speed 0 that is pushed ±3 N·s steps (the capture point reached a
 /// foot) and stands again at rest. Before, any push of 1 N·s or more toppled it.
 #[test]
 fn a_pushed_standing_robot_steps_and_stands_again() {
     for impulse in [3.0, -3.0] {
-        let options = WalkOptions {
-            driver: Driver::InProcess,
-            speed: 0.0,
-            pushes: vec![Push {
-                time: 2.0,
-                impulse,
-                duration: 0.1,
-            }],
-            ..flat(Vec::new(), 7.0)
-        };
-        let run = walk::run(&options).unwrap();
+        let run = pushed_on_flat(0.0, 2.0, impulse, 7.0);
         assert!(
             !run.summary.fell,
             "{impulse}: {:?}",
@@ -288,16 +293,7 @@ fn a_pushed_standing_robot_steps_and_stands_again() {
 #[test]
 fn a_push_back_during_the_start_up_push_stands_or_steps_back_and_the_walk_goes_on() {
     for impulse in [-2.0, -4.0] {
-        let options = WalkOptions {
-            driver: Driver::InProcess,
-            pushes: vec![Push {
-                time: 0.6,
-                impulse,
-                duration: 0.1,
-            }],
-            ..flat(Vec::new(), 6.0)
-        };
-        let run = walk::run(&options).unwrap();
+        let run = pushed_on_flat(0.3, 0.6, impulse, 6.0);
         let s = &run.summary;
         assert!(!s.fell, "{impulse}: {:?}", s.fall_reason);
         let late = touchdown_speeds(&run, 4.0, 6.0);
