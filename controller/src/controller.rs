@@ -66,13 +66,20 @@ pub struct Controller {
     wbc: Wbc,
 }
 
-fn finite(s: &Sensors) -> bool {
-    s.joint_pos
+/// The largest joint angle a reading may show, rad: the planar biped's hips and knees never
+/// turn a full turn from the zero pose, so a reading beyond it is an encoder's fault.
+const MAX_JOINT_ANGLE: f64 = std::f64::consts::TAU;
+
+/// Whether the readings can be the robot's: all finite, the joint angles within a turn.
+fn plausible(s: &Sensors) -> bool {
+    let finite = s
+        .joint_pos
         .iter()
         .chain(&s.joint_vel)
         .chain(&s.imu_accel)
         .chain([&s.time, &s.imu_pitch, &s.imu_pitch_rate])
-        .all(|v| v.is_finite())
+        .all(|v| v.is_finite());
+    finite && s.joint_pos.iter().all(|q| q.abs() <= MAX_JOINT_ANGLE)
 }
 
 impl Controller {
@@ -133,11 +140,12 @@ impl Controller {
         self.wbc.reset();
     }
 
-    /// One control tick.
+    /// One control tick. A tick whose readings cannot be the robot's (a non-finite value, or a
+    /// joint angle beyond a turn) is a fault with zero torque; the next plausible one goes on.
     pub fn step(&mut self, sensors: &Sensors) -> Actuation {
         let started = Instant::now();
         let mut out = Actuation::default();
-        if !finite(sensors) {
+        if !plausible(sensors) {
             out.status = Status::Fault;
             return out;
         }
@@ -275,7 +283,8 @@ mod tests {
             (c, s)
         };
         // An angle of 1e308 panicked in the gait (the handover's SLIP reference failed and left
-        // no step); a rate of 1e154 overflowed the dynamics to NaN torques.
+        // no step), and is now refused as a reading beyond a turn; a rate of 1e154 overflowed
+        // the dynamics to NaN torques.
         for (joint, angle, rate) in [(0, 1e308, 0.0), (1, 1e308, 0.0), (0, 0.0, 1e154)] {
             let (mut c, mut s) = standing();
             s.joint_pos[joint] += angle;
@@ -296,6 +305,25 @@ mod tests {
             }
             assert!(faulted, "joint {joint}: angle {angle}, rate {rate}");
         }
+    }
+
+    #[test]
+    fn a_joint_reading_beyond_a_turn_is_a_fault_for_its_tick() {
+        let mut c = Controller::new(Config::paper()).unwrap();
+        let mut s = Sensors {
+            joint_pos: [-0.5, 0.76, -0.25, 0.76],
+            imu_accel: [0.0, 9.81],
+            contact: [true, true],
+            ..Sensors::default()
+        };
+        assert_eq!(c.step(&s).status, Status::Standing);
+        s.time = 0.002;
+        s.joint_pos[2] = -0.25 - MAX_JOINT_ANGLE;
+        let out = c.step(&s);
+        assert_eq!((out.status, out.torque), (Status::Fault, [0.0; 4]));
+        s.time = 0.004;
+        s.joint_pos[2] = -0.25;
+        assert_eq!(c.step(&s).status, Status::Standing);
     }
 
     #[test]

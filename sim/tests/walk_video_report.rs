@@ -217,8 +217,8 @@ fn a_flat_walk_video_and_report_render() {
 #[test]
 fn a_fall_ends_the_video_on_a_held_banner() {
     let dir = out_dir("video_fall");
-    // A 4 N·s backward push at 0.6 s: the controller gives up at ≈ 0.86 s.
-    let summary = walk(&dir, &["--duration", "2", "--push", "0.6,-4"]);
+    // A 10 N·s backward push at 0.6 s, in the start-up push: it pitches over at ≈ 0.80 s.
+    let summary = walk(&dir, &["--duration", "2", "--push", "0.6,-10"]);
     assert_eq!(summary["fell"], true);
     let fell_at = summary["fall_time_s"].as_f64().unwrap();
     let rendered = summary["video"]["frames"].as_u64().unwrap() as usize;
