@@ -64,6 +64,18 @@ fn flat_at_0_3() {
     assert!(error <= 0.03, "max speed error {error}");
 }
 
+/// README "Speed range": 20 s on flat ground at 0.05, 0.5 and 0.8 m/s, the mean speed within
+/// 0.03 m/s of the desired one (measured 0.064, 0.512, 0.775).
+#[test]
+fn flat_ground_from_0_05_to_0_8_m_s() {
+    for speed in [0.05, 0.5, 0.8] {
+        let run = walk("flat", speed, |_| {});
+        assert_walked(&run);
+        let mean = run.summary.mean_speed_mps;
+        assert!((mean - speed).abs() < 0.03, "{speed} m/s: mean {mean}");
+    }
+}
+
 /// The part of criterion 2 the controller meets: 20 s on the course without falling, past the
 /// undulating ground into the rough one.
 #[test]
