@@ -89,9 +89,10 @@ pub struct GaitParams {
     /// 0.22).
     pub launch_handover: f64,
     /// A CoM this much slower than the start-up push's reference has been pushed back, m/s:
-    /// the robot stands again and starts over (the push's reference would pull it over the
-    /// front foot and the back foot unloads it). Backward pushes of 1–5 N·s during the
-    /// start-up push on `flat`: 79 of 90 runs walk on, against 28 without it.
+    /// the robot stands again and starts over. (The reference would go on pulling the CoM
+    /// forward while the push unloads the front foot, which then slides.) Backward pushes of
+    /// 1–5 N·s during the start-up push on `flat`: 79 of 90 runs walk on, against 28 without
+    /// it and the back foot's step.
     pub launch_pushed_back: f64,
     /// Change of the commanded speed per step, m/s: from the start-up push's speed to the
     /// desired one (§4.1: "accelerated to 0.3 m/s in three steps").
