@@ -36,6 +36,17 @@ pub struct Instance {
     last: Actuation,
     /// Stopped because `opt.timestep` no longer divides the control period.
     halted: bool,
+    /// The bits of the last speed a host wrote and the controller refused, until one is taken:
+    /// a host that writes it on every step is warned once.
+    refused: Option<u64>,
+}
+
+/// A host's speed the controller refused ([`Instance::command_speed`]).
+#[derive(Debug)]
+pub struct Refusal {
+    pub error: ConfigError,
+    /// The same value was refused last: its warning has been given.
+    pub repeated: bool,
 }
 
 /// What a [`Instance::sense`] did that the host should hear of.
@@ -62,6 +73,7 @@ impl Instance {
             next_tick: f64::NEG_INFINITY,
             last: Actuation::default(),
             halted: false,
+            refused: None,
             binding,
         };
         instance.reset();
@@ -73,6 +85,7 @@ impl Instance {
     pub fn reset_to_configured(&mut self) {
         // Valid: `Controller::new` took it.
         let _ = self.controller.set_speed(self.initial_speed);
+        self.refused = None;
         self.reset();
     }
 
@@ -95,11 +108,21 @@ impl Instance {
 
     /// A host's desired speed (m/s): taken if it differs from the one in force and the
     /// controller accepts it (the gait ramps to it step by step); else nothing changes.
-    pub fn command_speed(&mut self, speed: f64) -> Result<(), ConfigError> {
+    pub fn command_speed(&mut self, speed: f64) -> Result<(), Refusal> {
         if speed == self.speed() {
             return Ok(());
         }
-        self.controller.set_speed(speed)
+        match self.controller.set_speed(speed) {
+            Ok(()) => {
+                self.refused = None;
+                Ok(())
+            }
+            Err(error) => {
+                let bits = speed.to_bits();
+                let repeated = self.refused.replace(bits) == Some(bits);
+                Err(Refusal { error, repeated })
+            }
+        }
     }
 
     /// The controller's output of its last tick (zero torque, standing, before the first).

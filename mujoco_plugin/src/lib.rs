@@ -20,7 +20,9 @@
 //! - One more `plugin_state` value, [`SPEED_SLOT`], is the desired speed, an input: `reset`
 //!   writes the configured one; a host writes another to change it while the robot walks, and
 //!   each `mj_forward` hands it to the controller and writes back the speed in force (a
-//!   refused value, out of [0, 2] m/s or NaN, is replaced by it, with a warning). A controller
+//!   refused value, out of [0, 2] m/s or NaN, is replaced by it, with a warning; a host that
+//!   writes the same refused value again, as on every step, is warned once until a speed is
+//!   taken). A controller
 //!   that starts over (the clock set back, the timestep restored) keeps the speed in force.
 //! - `mj_copyData`: the destination keeps its own instance (MuJoCo keeps `dest->plugin_data`;
 //!   its `init` made it) and `copy` overwrites it with a clone of the source's: controller
@@ -54,7 +56,7 @@ use slipwalk::Controller;
 use slipwalk::packed::PACKED_LEN;
 
 use binding::Binding;
-use instance::{Instance, Notice};
+use instance::{Instance, Notice, Refusal};
 pub use walker_config::PLUGIN_NAME;
 use walker_config::{ConfigValueError, KEYS, WalkerConfig, config_value};
 
@@ -228,10 +230,14 @@ unsafe extern "C" fn compute(
             if capability == mjtPluginCapabilityBit::mjPLUGIN_SENSOR as c_int {
                 let adr = *(*m).plugin_stateadr.add(instance as usize) as usize;
                 let wanted = *(*d).plugin_state.add(adr + SPEED_SLOT);
-                if let Err(e) = i.command_speed(wanted) {
+                if let Err(Refusal {
+                    error,
+                    repeated: false,
+                }) = i.command_speed(wanted)
+                {
                     warn(&format!(
-                        "slipwalk.walker: plugin_state speed {wanted} refused ({e}): the speed \
-                         stays {}",
+                        "slipwalk.walker: plugin_state speed {wanted} refused ({error}): the \
+                         speed stays {} (warned once while it is written again)",
                         i.speed()
                     ));
                 }

@@ -329,7 +329,8 @@ def test_diagnostics_are_published_in_plugin_state():
 
 
 def test_the_desired_speed_is_commanded_through_plugin_state():
-    """0.3 m/s as configured; 0.1 written at 6 s; a refused 5 m/s written back with a warning;
+    """0.3 m/s as configured; 0.1 written at 6 s; a refused 5 m/s written back with a warning
+    (once, however often it is written), and another refused value warned of again;
     a controller that starts over (the clock set back) keeps 0.1; mj_resetData restores the
     configured speed."""
     m = mujoco.MjModel.from_xml_path(str(MODELS / "scenes/flat.xml"))
@@ -350,13 +351,18 @@ def test_the_desired_speed_is_commanded_through_plugin_state():
     previous = mujoco.get_mju_user_warning()
     mujoco.set_mju_user_warning(warnings.append)
     try:
-        d.plugin_state[SPEED] = 5.0
+        for _ in range(3):  # a host writing it on every step is warned once
+            d.plugin_state[SPEED] = 5.0
+            mujoco.mj_step(m, d)
         mujoco.mj_step(m, d)
+        assert d.plugin_state[SPEED] == 0.1
+        assert len(warnings) == 1 and "speed 5 refused" in warnings[0], warnings
+        d.plugin_state[SPEED] = -1.0  # another value: warned again
         mujoco.mj_step(m, d)
     finally:
         mujoco.set_mju_user_warning(previous)
     assert d.plugin_state[SPEED] == 0.1
-    assert len(warnings) == 1 and "speed 5 refused" in warnings[0], warnings
+    assert len(warnings) == 2 and "speed -1 refused" in warnings[1], warnings
     assert d.qpos[1] > 0.3  # still walking upright
     d.time = 0.0  # a hand-made episode reset: the clock goes back, the controller starts over
     warnings.clear()
