@@ -499,7 +499,9 @@ impl Gait {
                         return Some(self.stand(time, settle));
                     }
                 }
-                // A push back during it: the back foot's step, as from standing.
+                // A push back during it: the back foot's step, as from standing. The front
+                // foot's is the handover below (the capture point reaches that foot before
+                // the handover point, so `pushed_off`'s front case would change every start).
                 if let Some(back) = self.pushed_off(terms, ground).filter(|&f| f != self.front) {
                     return self
                         .begin_step(back, terms)
