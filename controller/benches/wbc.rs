@@ -26,6 +26,7 @@ fn states(model: &RobotModel) -> [(&'static str, ModelTerms, WbcCommand); 2] {
         swing: None,
         posture: [0.0; 3],
         slopes: [0.0; 2],
+        quick_knees: false,
     };
     let q = Vector7::from([0.1, 0.47, 0.02, -0.3, 0.6, -0.9, 1.2]);
     let qd = Vector7::from([0.3, 0.02, 0.1, -1.5, 0.5, 3.0, -2.0]);
@@ -48,6 +49,7 @@ fn states(model: &RobotModel) -> [(&'static str, ModelTerms, WbcCommand); 2] {
         )),
         posture: [0.0; 3],
         slopes: [0.0; 2],
+        quick_knees: false,
     };
     [
         ("double_support", double, stand),

@@ -4,6 +4,7 @@
 use crate::estimator::EstimatorParams;
 use crate::gait::GaitParams;
 use crate::hqp::{HqpSettings, QpBackend};
+use crate::knee_range::KneeRange;
 use crate::params::{FootPlacementGains, RobotParams, SlipParams, TaskGains};
 use crate::placement_velocity::PlacementVelocity;
 use std::fmt;
@@ -37,6 +38,8 @@ pub struct Config {
     /// ±100 N·m within 3 ticks, then a fall). After the landing time the gait unloads the
     /// stance foot on purpose (late touchdown, §2.4) and the torques are left whole.
     pub unloaded_stance_torque_scale: f64,
+    /// The range the whole-body controller keeps each knee within ([`KneeRange`]).
+    pub knee_range: KneeRange,
 }
 
 /// A configuration value that cannot work, with the field's name.
@@ -125,6 +128,7 @@ impl Config {
             torque_smoothing: false,
             fault_damping: 1.0,
             unloaded_stance_torque_scale: 0.5,
+            knee_range: KneeRange::default(),
         }
     }
 
@@ -243,6 +247,10 @@ impl Config {
             })?;
         self.hqp.validate().map_err(|message| ConfigError {
             field: "hqp",
+            message,
+        })?;
+        self.knee_range.validate().map_err(|message| ConfigError {
+            field: "knee_range",
             message,
         })?;
         check(

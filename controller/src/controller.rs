@@ -70,7 +70,11 @@ pub struct Controller {
 /// turn a full turn from the zero pose, so a reading beyond it is an encoder's fault.
 const MAX_JOINT_ANGLE: f64 = std::f64::consts::TAU;
 
-/// Whether the readings can be the robot's: all finite, the joint angles within a turn.
+/// The largest joint rate a reading may show, rad/s (10 000 rpm, far beyond the motors).
+const MAX_JOINT_RATE: f64 = 1000.0;
+
+/// Whether the readings can be the robot's: all finite, the joint angles within a turn and
+/// the rates within [`MAX_JOINT_RATE`].
 fn plausible(s: &Sensors) -> bool {
     let finite = s
         .joint_pos
@@ -79,7 +83,9 @@ fn plausible(s: &Sensors) -> bool {
         .chain(&s.imu_accel)
         .chain([&s.time, &s.imu_pitch, &s.imu_pitch_rate])
         .all(|v| v.is_finite());
-    finite && s.joint_pos.iter().all(|q| q.abs() <= MAX_JOINT_ANGLE)
+    finite
+        && s.joint_pos.iter().all(|q| q.abs() <= MAX_JOINT_ANGLE)
+        && s.joint_vel.iter().all(|v| v.abs() <= MAX_JOINT_RATE)
 }
 
 impl Controller {
@@ -94,6 +100,7 @@ impl Controller {
         wbc_params.gains = config.gains;
         wbc_params.backend = config.backend;
         wbc_params.torque_smoothing = config.torque_smoothing;
+        wbc_params.knee_range = config.knee_range;
         wbc_params.hqp = config.hqp;
         let wbc = Wbc::new(wbc_params).map_err(|e| ConfigError {
             field: "gains",
@@ -140,8 +147,9 @@ impl Controller {
         self.wbc.reset();
     }
 
-    /// One control tick. A tick whose readings cannot be the robot's (a non-finite value, or a
-    /// joint angle beyond a turn) is a fault with zero torque; the next plausible one goes on.
+    /// One control tick. A tick whose readings cannot be the robot's (a non-finite value, a
+    /// joint angle beyond a turn or a rate beyond 1000 rad/s) is a fault with zero
+    /// torque; the next plausible one goes on.
     pub fn step(&mut self, sensors: &Sensors) -> Actuation {
         let started = Instant::now();
         let mut out = Actuation::default();
@@ -284,7 +292,7 @@ mod tests {
         };
         // An angle of 1e308 panicked in the gait (the handover's SLIP reference failed and left
         // no step), and is now refused as a reading beyond a turn; a rate of 1e154 overflowed
-        // the dynamics to NaN torques.
+        // the dynamics to NaN torques, and is now refused as beyond `MAX_JOINT_RATE`.
         for (joint, angle, rate) in [(0, 1e308, 0.0), (1, 1e308, 0.0), (0, 0.0, 1e154)] {
             let (mut c, mut s) = standing();
             s.joint_pos[joint] += angle;
@@ -335,6 +343,7 @@ mod tests {
             swing: None,
             posture: [0.0; 3],
             slopes: [0.0; 2],
+            quick_knees: false,
         };
         let scale = c.config().unloaded_stance_torque_scale;
         assert!(scale < 1.0);

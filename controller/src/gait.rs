@@ -840,6 +840,7 @@ impl Gait {
             )),
             posture: [0.0; 3],
             slopes: self.params.cone_slopes(step.slopes, s.time),
+            quick_knees: step.recovering,
         }
     }
 }
@@ -882,6 +883,7 @@ fn double_support(com: PointReference, slopes: [f64; 2]) -> WbcCommand {
         swing: None,
         posture: [0.0; 3],
         slopes,
+        quick_knees: false,
     }
 }
 

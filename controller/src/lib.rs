@@ -22,6 +22,7 @@ pub mod foothold_slopes;
 pub mod gait;
 pub mod hqp;
 pub mod io;
+pub mod knee_range;
 pub mod model;
 pub mod packed;
 pub mod params;

@@ -24,6 +24,7 @@
 //! velocity error is what the touchdown re-optimization and Eq. 5 correct (§2.4).
 
 use crate::hqp::{HqpError, HqpProblem, HqpSettings, HqpSolver, LevelReport, QpBackend, TaskId};
+use crate::knee_range::KneeRange;
 use crate::model::{Foot, ModelTerms, NV, dof};
 use crate::params::{PdGains, RobotParams, TaskGains};
 use nalgebra::{DMatrix, DVector, Vector2};
@@ -35,8 +36,11 @@ const TAU: usize = NV;
 const FORCE: usize = 2 * NV;
 /// Columns of the closed-form top level's null space: 4 torques and 4 force components.
 const TOP_NULL: usize = 8;
-/// Inequality rows: ±τ for 4 joints, and per foot F_x ≤ μF_z, −F_x ≤ μF_z, F_z ≥ 0.
-const INEQUALITIES: usize = 8 + 6;
+/// Inequality rows: ±τ for 4 joints, per foot F_x ≤ μF_z, −F_x ≤ μF_z, F_z ≥ 0, and per knee
+/// its acceleration's two bounds ([`KneeRange`]).
+const INEQUALITIES: usize = 8 + 6 + 4;
+/// First of the knee-range rows.
+const KNEE_ROWS: usize = 8 + 6;
 
 /// A point task's reference: position, velocity and feed-forward acceleration (Eq. 13).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -60,6 +64,9 @@ pub struct WbcCommand {
     /// Estimated ground slopes along x under the stance feet, rad (positive rising ahead): the
     /// friction cones hold on ground tilted by either (and on level ground).
     pub slopes: [f64; 2],
+    /// A recovery step: the knees keep to their range with the quick horizon
+    /// ([`KneeRange::quick_horizon`]).
+    pub quick_knees: bool,
 }
 
 /// The controller's settings.
@@ -73,6 +80,8 @@ pub struct WbcParams {
     /// Radius of the foot sphere, m: the contact constraint and the contact force act at the
     /// sphere's lowest point, which rolls, not at the model's foot point (its centre).
     pub foot_radius: f64,
+    /// The range each knee is kept within.
+    pub knee_range: KneeRange,
     /// Adds the lowest-priority ‖τ_{k+1} − τ_k‖² level (§4.2).
     pub torque_smoothing: bool,
     pub backend: QpBackend,
@@ -87,6 +96,7 @@ impl WbcParams {
             torque_limit: robot.torque_limit,
             friction: robot.friction,
             foot_radius: robot.foot_radius,
+            knee_range: KneeRange::default(),
             torque_smoothing: false,
             backend: QpBackend::default(),
             hqp: HqpSettings::default(),
@@ -233,8 +243,9 @@ impl Wbc {
     }
 
     /// Rows that do not change from tick to tick: the torque limits, the friction cones' F_x
-    /// and F_z ≥ 0 entries (their μ is the slope's, [`Wbc::write_friction`]) and the
-    /// torque-smoothing selection.
+    /// and F_z ≥ 0 entries (their μ is the slope's, [`Wbc::write_friction`]), the knee-range
+    /// rows' q̈ entries (their bounds: [`Wbc::write_knee_range`]) and the torque-smoothing
+    /// selection.
     fn write_constant_rows(&mut self) {
         let (c, d) = self.problem.inequalities_mut();
         c.fill(0.0);
@@ -252,6 +263,10 @@ impl Wbc {
             d[row] = 0.0;
             d[row + 1] = 0.0;
             d[row + 2] = 0.0;
+        }
+        for (k, j) in [dof::KNEE_R, dof::KNEE_L].into_iter().enumerate() {
+            c[(KNEE_ROWS + 2 * k, j)] = 1.0;
+            c[(KNEE_ROWS + 2 * k + 1, j)] = -1.0;
         }
         if let Some(id) = self.tasks.smoothing {
             let a = self.problem.task_mut(id).a_mut();
@@ -271,6 +286,7 @@ impl Wbc {
         self.write_swing(terms, cmd);
         self.write_posture(terms, cmd);
         self.write_friction(cmd.slopes);
+        self.write_knee_range(terms, cmd);
         if let Some(id) = self.tasks.smoothing {
             let b = self.problem.task_mut(id).b_mut();
             for k in 0..4 {
@@ -413,6 +429,17 @@ impl Wbc {
         }
     }
 
+    /// Knee range ([`KneeRange::accel_bounds`]): `q̈ ≤ upper` and `−q̈ ≤ −lower` per knee.
+    fn write_knee_range(&mut self, terms: &ModelTerms, cmd: &WbcCommand) {
+        let range = self.params.knee_range;
+        let (_, d) = self.problem.inequalities_mut();
+        for (k, (q, qd)) in terms.knees.into_iter().enumerate() {
+            let [lower, upper] = range.accel_bounds(q, qd, cmd.quick_knees);
+            d[KNEE_ROWS + 2 * k] = upper;
+            d[KNEE_ROWS + 2 * k + 1] = -lower;
+        }
+    }
+
     /// Posture level: torso pitch (Eqs. 13–14).
     fn write_posture(&mut self, terms: &ModelTerms, cmd: &WbcCommand) {
         let g = self.params.gains.posture;
@@ -477,6 +504,7 @@ mod tests {
             swing: None,
             posture: [0.0; 3],
             slopes: [0.0; 2],
+            quick_knees: false,
         };
         let mut params = WbcParams::for_robot(&robot);
         let mut wbc = Wbc::new(params).unwrap();
@@ -491,5 +519,53 @@ mod tests {
             assert_eq!(bits >> i & 1 == 1, level.failed.is_some(), "level {i}");
         }
         assert!(wbc.output.torque.iter().all(|t| t.is_finite()));
+    }
+
+    /// A swing knee straightening at 10 rad/s, 0.1 rad short of the range's end, toward a foot
+    /// target out of reach below: the knee brakes at the range's bound, which a wide range
+    /// leaves free.
+    #[test]
+    fn a_straightening_knee_brakes_at_its_range() {
+        let robot = RobotParams::table2();
+        let q = Vector7::from([0.0, 0.46, 0.0, -0.3, 0.6, -0.4, 0.2]);
+        let qd = Vector7::from([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -10.0]);
+        let terms = RobotModel::new(&robot).unwrap().terms(&q, &qd).unwrap();
+        let foot = terms.foot(Foot::Left);
+        let cmd = WbcCommand {
+            stance: [true, false],
+            com: PointReference {
+                position: terms.com.position,
+                velocity: terms.com.velocity,
+                ..Default::default()
+            },
+            swing: Some((
+                Foot::Left,
+                PointReference {
+                    position: foot.position - Vector2::new(0.0, 0.2),
+                    velocity: foot.velocity,
+                    acceleration: Vector2::new(0.0, -50.0),
+                },
+            )),
+            posture: [0.0; 3],
+            slopes: [0.0; 2],
+            quick_knees: false,
+        };
+        let knee_accel = |range: KneeRange| {
+            let mut params = WbcParams::for_robot(&robot);
+            params.knee_range = range;
+            let mut wbc = Wbc::new(params).unwrap();
+            wbc.solve(&terms, &cmd).unwrap().qdd[dof::KNEE_L]
+        };
+        let range = KneeRange::default();
+        let [lower, _] = range.accel_bounds(0.2, -10.0, false);
+        let held = knee_accel(range);
+        assert!(held >= lower - 1e-6, "{held} < {lower}");
+        let wide = KneeRange {
+            min: -3.0,
+            max: 6.0,
+            ..range
+        };
+        let free = knee_accel(wide);
+        assert!(free < lower - 1.0, "{free} vs {lower}");
     }
 }

@@ -13,6 +13,8 @@
 //!   `slipwalk::stop`), from that tick to the next step or the end.
 //! - `max_spring_length_m`: max true |CoM − stance foot centre| while a stance foot is set;
 //!   `max_spring_length_estimate_m` the same from the controller's diagnostics.
+//! - `knee_range_rad`: [least, most] knee angle the encoders read over the run (> 0 flexed;
+//!   `slipwalk::knee_range`).
 //! - `ks_mean_npm`, `b_mean_nspm`: means over touchdowns of the parameters chosen there.
 //! - `tick_us`: the walker's step as timed by the runner; `hqp_us`: the walker's own QP time
 //!   (ticks that report one);
@@ -61,6 +63,7 @@ pub struct Summary {
     pub max_speed_error_mps: Option<f64>,
     pub max_spring_length_m: Option<f64>,
     pub max_spring_length_estimate_m: Option<f64>,
+    pub knee_range_rad: Option<[f64; 2]>,
     pub ks_mean_npm: Option<[f64; 2]>,
     pub b_mean_nspm: Option<[f64; 2]>,
     pub tick_us: Option<Spread>,
@@ -100,6 +103,16 @@ pub struct RunFacts<'a> {
 
 fn max_of(values: impl Iterator<Item = f64>) -> Option<f64> {
     values.fold(None, |m, v| Some(m.map_or(v, |m: f64| m.max(v))))
+}
+
+/// [least, most] of the knee encoders' readings (joints 1 and 3) over `ticks`.
+fn knee_range(ticks: &[TickRecord]) -> Option<[f64; 2]> {
+    let knees = || {
+        ticks
+            .iter()
+            .flat_map(|t| [t.sensors.joint_pos[1], t.sensors.joint_pos[3]])
+    };
+    Some([-max_of(knees().map(|q| -q))?, max_of(knees())?])
 }
 
 fn spring_length(t: &TickRecord) -> Option<f64> {
@@ -179,6 +192,7 @@ pub fn summarize(f: &RunFacts) -> Summary {
                 .filter(|t| t.diagnostics.stance.is_some())
                 .map(|t| t.diagnostics.spring_length),
         ),
+        knee_range_rad: knee_range(f.ticks),
         ks_mean_npm: any_steps.then(|| [mean(0), mean(1)]),
         b_mean_nspm: any_steps.then(|| [mean(2), mean(3)]),
         tick_us: stats::spread(&tick_us),
@@ -233,6 +247,8 @@ impl Summary {
         let opt = |v: Option<f64>, unit: &str| v.map_or("—".into(), |v| format!("{v:.3} {unit}"));
         let pair =
             |v: Option<[f64; 2]>| v.map_or("—".into(), |[a, b]| format!("{a:.0} / {b:.0}"));
+        let range =
+            |v: Option<[f64; 2]>| v.map_or("—".into(), |[a, b]| format!("{a:.2} to {b:.2}"));
         let us = |s: &Option<Spread>| {
             s.as_ref().map_or("—".into(), |s| {
                 format!(
@@ -269,6 +285,7 @@ impl Summary {
                 "  max spring length  {}",
                 opt(self.max_spring_length_m, "m")
             ),
+            format!("  knee range         {} rad", range(self.knee_range_rad)),
             format!("  ks1 / ks2 mean     {} N/m", pair(self.ks_mean_npm)),
             format!("  b1 / b2 mean       {} N·s/m", pair(self.b_mean_nspm)),
             format!("  tick               {}", us(&self.tick_us)),

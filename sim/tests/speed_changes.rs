@@ -222,13 +222,16 @@ fn a_speed_of_zero_stops_the_robot_and_a_new_speed_starts_it_again() {
     assert_eq!(run.ticks.last().unwrap().status, slipwalk::Status::Walking);
 }
 
-/// The course's 21° ramps: the robot stops on each and walks on.
+/// The course's 21° ramps: the robot stops on each and walks on. (The second stop came at
+/// 12.6 s until the knee range, which walks the course faster: then the robot stood with its
+/// back foot 0.1 mm past the ramp's foot. From 11.7 s it steps once more on the ramp and
+/// stands from 13.5 s, at rest from 14.5 s.)
 #[test]
 fn the_robot_stops_and_starts_again_on_the_ramps() {
     let changes = vec![
         change(6.0, 0.0),
         change(8.5, 0.3),
-        change(12.6, 0.0),
+        change(11.7, 0.0),
         change(15.0, 0.3),
     ];
     let options = WalkOptions {
@@ -241,7 +244,7 @@ fn the_robot_stops_and_starts_again_on_the_ramps() {
     assert!(!run.summary.fell, "{:?}", run.summary.fall_reason);
     // A foot on the ramp up (x 1.17–1.67 m; the other on the plateau above), then on the ramp
     // down (2.31–2.81 m).
-    for (from, to, ground) in [(7.5, 8.5, 1.17..1.67), (14.0, 15.0, 2.31..2.81)] {
+    for (from, to, ground) in [(7.5, 8.5, 1.17..1.67), (14.5, 15.0, 2.31..2.81)] {
         assert_standing_at_rest(&run, from, to);
         let feet = run
             .ticks

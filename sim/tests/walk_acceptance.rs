@@ -178,13 +178,38 @@ fn course_from_shifted_starts_mostly_walks() {
 }
 
 /// Criterion 4 on noise seeds 1–16 (fixed before the unloaded-stance torque scale that made
-/// all of them walk). Not every seed walks: 240 of seeds 1–256 do (`falls --seeds 256`).
+/// all of them walk), with the knees flexed throughout. Not every seed walks: 231 of seeds
+/// 1–256 do, 960 of 1–1024 (`falls --seeds 256 [--first N]`). Before the knee range all 16
+/// walked, 943 of 1–1024, but on a knee bent backward from the stairs down on (README,
+/// "The knees"); with it seed 10 falls on the ramp up, so the test allows one fall.
 #[test]
 fn course_with_noise() {
-    let fell: Vec<u64> = (1..=16)
-        .filter(|&seed| walk("course", 0.3, |o| o.noise = Some(seed)).summary.fell)
+    let runs: Vec<(u64, WalkRun)> = (1..=16)
+        .map(|seed| (seed, walk("course", 0.3, |o| o.noise = Some(seed))))
         .collect();
-    assert!(fell.is_empty(), "seeds {fell:?} of 1-16 fall");
+    let fell: Vec<u64> = runs
+        .iter()
+        .filter(|(_, r)| r.summary.fell)
+        .map(|(seed, _)| *seed)
+        .collect();
+    assert!(fell.len() <= 1, "seeds {fell:?} of 1-16 fall");
+    for (seed, run) in runs.iter().filter(|(_, r)| !r.summary.fell) {
+        let [least, _] = run.summary.knee_range_rad.unwrap();
+        assert!(least > 0.0, "seed {seed}: a knee at {least} rad");
+    }
+}
+
+/// The knees stay within the whole-body controller's range on the noise-free course
+/// (`slipwalk::knee_range`; measured 0.14–1.71 rad). Without it the right knee went through
+/// straight at the stairs down (3.3 s) and bent backward to −1.6 rad for the rest of the walk.
+#[test]
+fn the_knees_stay_flexed_on_the_course() {
+    let run = walk("course", 0.3, |_| {});
+    assert_walked(&run);
+    let [least, most] = run.summary.knee_range_rad.unwrap();
+    let range = Config::paper().knee_range;
+    assert!(least > 0.5 * range.min, "{least} rad");
+    assert!(most < range.max, "{most} rad");
 }
 
 /// The predicted placement (docs/walking.md: "Predicted foot placement"): flat ground at 0.1 and

@@ -573,6 +573,7 @@ fn outputs_of_a_short_run() {
         "mean_speed_mps",
         "max_speed_error_mps",
         "max_spring_length_m",
+        "knee_range_rad",
         "ks_mean_npm",
         "b_mean_nspm",
         "tick_us",

@@ -65,6 +65,7 @@ fn run(
             swing: None,
             posture: [0.0; 3],
             slopes: [0.0; 2],
+            quick_knees: false,
         };
         let out = wbc
             .solve(&terms, &command)
@@ -178,6 +179,7 @@ fn torque_limit_is_exact_when_the_request_exceeds_it() {
         swing: None,
         posture: [0.0; 3],
         slopes: [0.0; 2],
+        quick_knees: false,
     };
     let out = wbc.solve(&terms, &command).unwrap().clone();
     let max = out.torque.iter().map(|t| t.abs()).fold(0.0, f64::max);
@@ -224,6 +226,7 @@ fn friction_cones_tilt_with_the_slope() {
         swing: None,
         posture: [0.0; 3],
         slopes: [0.0; 2],
+        quick_knees: false,
     };
     let mut solve = |slopes: [f64; 2]| {
         command.slopes = slopes;

@@ -58,6 +58,8 @@ pub struct ModelTerms {
     /// Total angular momentum about the hip (about +y), kg·m²/s: the generalized momentum
     /// (D q̇) of the base pitch, which turns the whole robot rigidly about the hip.
     pub hip_angular_momentum: f64,
+    /// Knee angle and rate of each leg (rad, rad/s; > 0 flexed), indexed by [`Foot::index`].
+    pub knees: [(f64, f64); 2],
 }
 
 impl PointTerms {
@@ -91,6 +93,7 @@ impl Default for ModelTerms {
                 jdot_qdot: 0.0,
             },
             hip_angular_momentum: 0.0,
+            knees: [(0.0, 0.0); 2],
         }
     }
 }
@@ -212,6 +215,7 @@ impl RobotModel {
         out.posture.jacobian = angular_jacobian(&self.tree, &kin, torso);
         out.posture.jdot_qdot = kin.bias_accel[torso][0];
         out.hip_angular_momentum = out.mass_matrix.row(torso).dot(&qd.transpose());
+        out.knees = [dof::KNEE_R, dof::KNEE_L].map(|j| (q[j], qd[j]));
         out.selection.fill(0.0);
         for j in dof::ACTUATED {
             out.selection[(j, j)] = 1.0;
