@@ -38,6 +38,10 @@
   but never each other; leg links are visual only (the paper's robot is point-footed); the
   torso collides with terrain so that a fall looks like one.
   The legs sit at y = ∓0.05 m for display only; y offsets do not enter the planar dynamics.
+  Knee stops: range 0–2.8 rad, as a real knee bends neither backward nor through its thigh.
+  The controller keeps the knees within [0.1, 2.6] rad (controller/src/knee_range.rs), so a
+  walk does not reach them (the noise-free course and `falls --seeds 256` run the same with
+  and without the stops).
 
   Sensors (what the real robot has, §3.2/§4): jointpos/jointvel of the 4 joints, an IMU at the
   torso centre (site imu: framequat, gyro, accelerometer), a touch sensor per foot (on the foot
@@ -80,7 +84,7 @@
         <inertial pos="0 0 -0.125" mass="1.064" diaginertia="0.0038 0.0038 0.00038"/>
         <geom class="link" fromto="0 0 0 0 0 -0.25" size="0.015"/>
         <body name="shank_r" pos="0 0 -0.25">
-          <joint name="knee_r" type="hinge" axis="0 1 0"/>
+          <joint name="knee_r" type="hinge" axis="0 1 0" range="0 2.8"/>
           <!-- m_2, I_2; CoM at L_2/2 below the knee -->
           <inertial pos="0 0 -0.125" mass="0.329" diaginertia="0.0028 0.0028 0.00028"/>
           <geom class="link" fromto="0 0 0 0 0 -0.25" size="0.012"/>
@@ -94,7 +98,7 @@
         <inertial pos="0 0 -0.125" mass="1.064" diaginertia="0.0038 0.0038 0.00038"/>
         <geom class="link" fromto="0 0 0 0 0 -0.25" size="0.015"/>
         <body name="shank_l" pos="0 0 -0.25">
-          <joint name="knee_l" type="hinge" axis="0 1 0"/>
+          <joint name="knee_l" type="hinge" axis="0 1 0" range="0 2.8"/>
           <inertial pos="0 0 -0.125" mass="0.329" diaginertia="0.0028 0.0028 0.00028"/>
           <geom class="link" fromto="0 0 0 0 0 -0.25" size="0.012"/>
           <geom name="foot_l" class="foot" pos="0 0 -0.25" size="0.01"/>

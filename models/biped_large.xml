@@ -15,7 +15,8 @@
     torque    ±2500 N·m: the 100 N·m of §4.1 × mass ratio × leg-length ratio (τ ~ m g L,
               13.34 × 1.88 = 25.1), so that the large robot has the same torque margin;
     feet      spheres of radius 2 cm (touch sites 3 cm), friction 0.7.
-  Physics timestep 0.5 ms and island discovery off, as for the small robot.
+  Physics timestep 0.5 ms, island discovery off and the knee stops (0–2.8 rad), as for the
+  small robot.
 -->
 <mujoco model="slipwalk_biped_large">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
@@ -52,7 +53,7 @@
         <inertial pos="0 0 -0.235" mass="14.1896" diaginertia="0.1791 0.1791 0.01791"/>
         <geom class="link" fromto="0 0 0 0 0 -0.47" size="0.028"/>
         <body name="shank_r" pos="0 0 -0.47">
-          <joint name="knee_r" type="hinge" axis="0 1 0"/>
+          <joint name="knee_r" type="hinge" axis="0 1 0" range="0 2.8"/>
           <!-- m_2, I_2 scaled; CoM at L_2/2 below the knee -->
           <inertial pos="0 0 -0.235" mass="4.3876" diaginertia="0.132 0.132 0.0132"/>
           <geom class="link" fromto="0 0 0 0 0 -0.47" size="0.022"/>
@@ -66,7 +67,7 @@
         <inertial pos="0 0 -0.235" mass="14.1896" diaginertia="0.1791 0.1791 0.01791"/>
         <geom class="link" fromto="0 0 0 0 0 -0.47" size="0.028"/>
         <body name="shank_l" pos="0 0 -0.47">
-          <joint name="knee_l" type="hinge" axis="0 1 0"/>
+          <joint name="knee_l" type="hinge" axis="0 1 0" range="0 2.8"/>
           <inertial pos="0 0 -0.235" mass="4.3876" diaginertia="0.132 0.132 0.0132"/>
           <geom class="link" fromto="0 0 0 0 0 -0.47" size="0.022"/>
           <geom name="foot_l" class="foot" pos="0 0 -0.47" size="0.02"/>

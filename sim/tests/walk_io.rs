@@ -153,7 +153,10 @@ fn accelerometer_reads_gravity_when_static() {
         data.reset_keyframe(0).unwrap();
         data.qpos_mut()[1] += 1.0;
         for i in 2..7 {
-            data.qpos_mut()[i] = rng.uniform(-1.5, 1.5);
+            // The knees (4 and 6) within their stops (models/biped.xml), whose limit forces
+            // would act otherwise.
+            let low = if i == 4 || i == 6 { 0.1 } else { -1.5 };
+            data.qpos_mut()[i] = rng.uniform(low, 1.5);
         }
         data.forward();
         let bias = data.qfrc_bias().to_vec();
