@@ -87,9 +87,9 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.46 m (mean 0.282 m/s) with a max \
-            touchdown speed error of 0.504 m/s (0.80 m/s off the second stair down; 79 of 82 \
-            touchdowns within 0.16 m/s; over noise seeds 1-40 the median run's max is 0.248)"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.77 m (mean 0.299 m/s) with a max \
+            touchdown speed error of 0.233 m/s (at the foot of the ramp up; 81 of 84 \
+            touchdowns within 0.16 m/s, 34 within 0.04); before the knee range 5.46 m, 0.504"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -105,8 +105,8 @@ fn course_at_0_3() {
 
 #[test]
 #[ignore = "measured: 4 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 8 that walk leave \
-            touchdown speed errors of 0.09-1.03 m/s from the 3rd touchdown on, and even ±1 N·s \
-            0.09-0.26 m/s (`slipwalk margins`)"]
+            touchdown speed errors of 0.14-0.61 m/s from the 3rd touchdown on, and even ±1 N·s \
+            0.09-0.27 m/s (`slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         assert_pushes_recovered(speed, 5.0, PlacementVelocity::Measured);
