@@ -2,9 +2,10 @@
 //! hyperextended one only by the knee's angle, and the whole-body controller's tasks are in
 //! Cartesian space: a leg reaching for lower ground straightens, and with nothing to stop it
 //! the knee goes on through straight and bends backward. On the course in MuJoCo (whose
-//! `models/biped.xml` has no joint stops) that happened in 254 of the 256 noise seeds' runs,
-//! at the stairs down (median 3.3 s), and the robot walked the rest of the course on a knee
-//! bent 40–90° backward, which the robot's knee cannot do. The whole-body controller keeps
+//! `models/biped.xml` had no joint stops then) that happened in 254 of the 256 noise seeds'
+//! runs, at the stairs down (median 3.3 s), and the robot walked the rest of the course on a
+//! knee bent 40–90° backward, which the robot's knee cannot do (the models now stop the knees
+//! at 0 and 2.8 rad, outside this range). The whole-body controller keeps
 //! each knee within [`KneeRange::min`, `KneeRange::max`] with one inequality per side on its
 //! acceleration: `q + q̇ T + ½ q̈ T² ≤ max` and `≥ min` over the horizon T.
 

@@ -11,7 +11,8 @@
 //! height, torso posture, swing foot, CoM x, and optionally torque smoothing ‖τ − τ_prev‖²
 //! (§4.2). The friction cones (Eq. 15) are those of level ground intersected with those of
 //! ground tilted by each of the gait's two slope estimates, so a foot on a 21° ramp does not
-//! slide (μ = 0.7 holds only tan(35° − 21°) = 0.25 of F_z forward there).
+//! slide (μ = 0.7 holds only tan(35° − 21°) = 0.25 of F_z forward there). Two more inequality
+//! rows per knee keep it within its range ([`KneeRange`], not in the paper).
 //!
 //! The task order departs from Table 1 (contact, CoM, swing foot / posture), which a point-footed
 //! robot cannot follow in single support: with no ankle torque the CoM's horizontal
