@@ -107,12 +107,14 @@ fn max_of(values: impl Iterator<Item = f64>) -> Option<f64> {
 
 /// [least, most] of the knee encoders' readings (joints 1 and 3) over `ticks`.
 fn knee_range(ticks: &[TickRecord]) -> Option<[f64; 2]> {
-    let knees = || {
-        ticks
-            .iter()
-            .flat_map(|t| [t.sensors.joint_pos[1], t.sensors.joint_pos[3]])
-    };
-    Some([-max_of(knees().map(|q| -q))?, max_of(knees())?])
+    ticks
+        .iter()
+        .flat_map(|t| [t.sensors.joint_pos[1], t.sensors.joint_pos[3]])
+        .fold(None, |range, q| {
+            Some(range.map_or([q, q], |[least, most]: [f64; 2]| {
+                [least.min(q), most.max(q)]
+            }))
+        })
 }
 
 fn spring_length(t: &TickRecord) -> Option<f64> {
