@@ -169,8 +169,6 @@ impl Config {
         let mut gait = small.gait;
         gait.predicted_placement_gains.k_v *= time;
         gait.predicted_placement_gains.k_p *= time;
-        gait.push_episode.gains.k_v *= time;
-        gait.push_episode.gains.k_p *= time;
         gait.push_episode.speed_error *= time;
         gait.launch_pushed_back *= time;
         gait.stop = gait.stop.scaled(length);
@@ -306,8 +304,6 @@ mod tests {
         assert!((l.k_p / s.k_p - expected).abs() < 1e-12);
         assert_eq!(l.k_i, s.k_i);
         let (s, l) = (small.gait.push_episode, large.gait.push_episode);
-        assert!((l.gains.k_v / s.gains.k_v - expected).abs() < 1e-12);
-        assert!((l.gains.k_p / s.gains.k_p - expected).abs() < 1e-12);
         assert!((l.speed_error / s.speed_error - expected).abs() < 1e-12);
         let swing = small.gains.swing;
         assert_eq!(swing.kp, Config::paper().gains.swing.kp * 4.0);

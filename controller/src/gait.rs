@@ -40,10 +40,10 @@
 //!   when the hip would otherwise leave the stance leg's reach first, its ticks do not add
 //!   to Eq. 5's position integral, and if it runs late its foot goes down no farther behind
 //!   the hip than the leg reaches ([`crate::recovery_step`]).
-//! - **Push episode** (measured placement): from the tick a recovery step's speed error passes
+//! - **Push episode** (measured placement): from the tick a step's speed error passes
 //!   [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
-//!   after it, Eq. 5 uses the episode's gains and the swing foot a stiffer PD
-//!   ([`crate::push_episode`]).
+//!   after it, Eq. 5 reads the predicted velocity with its gains and the swing foot a stiffer
+//!   PD ([`crate::push_episode`]).
 //! - **Stop** ([`crate::stop`]): with the desired speed 0 the commanded one ramps to
 //!   [`StopParams::approach_speed`], and a touchdown at [`StopParams::speeds`] whose capture
 //!   point lies [`StopParams::capture_ahead`] ahead of the stance foot makes its step the last;
@@ -143,7 +143,7 @@ pub struct GaitParams {
     pub predicted_placement_gains: FootPlacementGains,
     /// Recovery steps after a push.
     pub recovery: RecoveryParams,
-    /// The steps after a hard push, with the measured placement ([`crate::push_episode`]).
+    /// The steps after a push, with the measured placement ([`crate::push_episode`]).
     pub push_episode: PushEpisodeParams,
     /// Coming to a stop when the desired speed is 0 ([`crate::stop`]).
     pub stop: StopParams,
@@ -688,9 +688,8 @@ impl Gait {
         };
         let law = FootPlacement {
             gains: match self.params.placement_velocity {
-                _ if episode => self.params.push_episode.gains,
-                PlacementVelocity::Measured => self.slip.foot,
-                PlacementVelocity::Predicted => self.params.predicted_placement_gains,
+                PlacementVelocity::Measured if !episode => self.slip.foot,
+                _ => self.params.predicted_placement_gains,
             },
             desired_vx: target,
             position_error: context.position_error,
@@ -752,9 +751,9 @@ impl Gait {
         let speed_error = (v.x - step.law.desired_vx).abs();
         step.recovering |= speed_error > recovery.speed_error;
         let episode = &self.params.push_episode;
-        if episodes && step.recovering && !step.pushed && speed_error > episode.speed_error {
+        if episodes && !step.pushed && speed_error > episode.speed_error {
             step.pushed = true;
-            step.law.gains = episode.gains;
+            step.law.gains = self.params.predicted_placement_gains;
         }
         // A recovery step lands before the hip leaves the stance leg's reach
         // ([`RecoveryParams::landing_time`]); its landing only ever moves earlier.
@@ -768,7 +767,11 @@ impl Gait {
             }
         }
         let time_to_landing = step.swing.duration() - s.time;
-        let placement = self.params.placement_velocity;
+        let placement = if step.pushed || in_episode {
+            PlacementVelocity::Predicted
+        } else {
+            self.params.placement_velocity
+        };
         let vx = placement.velocity(terms, step.foot, time_to_landing, self.slip.gravity);
         let zeta = step
             .law
@@ -1195,23 +1198,35 @@ mod tests {
     }
 
     #[test]
-    fn a_hard_push_holds_the_episode_gains_for_its_steps() {
+    fn a_push_holds_the_predicted_placement_for_its_episode() {
         let (mut g, start) = first_step();
-        let episode = GaitParams::default().push_episode;
+        let params = GaitParams::default();
+        let (episode, predicted) = (params.push_episode, params.predicted_placement_gains);
+        // `first_step` hands over far above the desired speed: start from a calm step.
         let step = g.step.as_mut().unwrap();
-        step.recovering = false;
+        (step.recovering, step.pushed) = (false, false);
+        step.law.gains = g.slip.foot;
         let (walk_gains, desired) = (step.law.gains, step.law.desired_vx);
-        // A recovery step below the episode's speed error keeps the walk's gains.
+        // A speed error below the episode's keeps the walk's gains.
         let mut t = start + 0.002;
-        g.update(t, [true, false], &moving(0.0, desired + 0.5));
+        g.update(
+            t,
+            [true, false],
+            &moving(0.0, desired + 0.9 * episode.speed_error),
+        );
         let step = g.step.unwrap();
-        assert!(step.recovering && !step.pushed);
+        assert!(!step.pushed);
         assert_eq!(step.law.gains, walk_gains);
+        // Beyond it, short of a recovery step's, the episode begins in this step.
         t += 0.002;
-        g.update(t, [true, false], &moving(0.0, desired + 1.2));
+        g.update(
+            t,
+            [true, false],
+            &moving(0.0, desired + 1.1 * episode.speed_error),
+        );
         let step = g.step.unwrap();
-        assert!(step.pushed && !g.in_episode());
-        assert_eq!(step.law.gains, episode.gains);
+        assert!(step.pushed && !step.recovering && !g.in_episode());
+        assert_eq!(step.law.gains, predicted);
         // The episode's steps (both switches closed: each swing ends once it may), then the
         // walk's gains again.
         let mut steps = Vec::new();
@@ -1226,7 +1241,7 @@ mod tests {
             }
             assert_eq!(g.steps(), n + 1, "no touchdown by {t} s");
             let gains = g.step.unwrap().law.gains;
-            steps.push((g.in_episode(), gains == episode.gains));
+            steps.push((g.in_episode(), gains == predicted));
         }
         let n = episode.steps as usize;
         assert_eq!(steps[..n], vec![(true, true); n][..]);
