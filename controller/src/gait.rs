@@ -40,10 +40,11 @@
 //!   when the hip would otherwise leave the stance leg's reach first, its ticks do not add
 //!   to Eq. 5's position integral, and if it runs late its foot goes down no farther behind
 //!   the hip than the leg reaches ([`crate::recovery_step`]).
-//! - **Push episode** (measured placement): from the tick a step's speed error passes
-//!   [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
-//!   after it, Eq. 5 reads the predicted velocity with its gains and the swing foot a stiffer
-//!   PD ([`crate::push_episode`]).
+//! - **Push episode** (measured placement): from the tick the pendulum's velocity lies
+//!   [`PushEpisodeParams::speed_error`] off the desired one (not while the commanded speed
+//!   ramps) to the end of the [`PushEpisodeParams::steps`] steps after it, Eq. 5 reads the
+//!   predicted velocity with its gains and the swing foot a stiffer PD
+//!   ([`crate::push_episode`]).
 //! - **Stop** ([`crate::stop`]): with the desired speed 0 the commanded one ramps to
 //!   [`StopParams::approach_speed`], and a touchdown at [`StopParams::speeds`] whose capture
 //!   point lies [`StopParams::capture_ahead`] ahead of the stance foot makes its step the last;
@@ -650,13 +651,8 @@ impl Gait {
         // Stopping, the robot walks at the stop's approach speed until a touchdown begins the
         // last step.
         let stopping = self.speed == 0.0;
-        let goal = if stopping {
-            self.params.stop.approach_speed
-        } else {
-            self.speed
-        };
         let ramp = self.params.speed_ramp;
-        self.commanded += (goal - self.commanded).clamp(-ramp, ramp);
+        self.commanded += (self.goal() - self.commanded).clamp(-ramp, ramp);
         let target = self.commanded;
         let omega = pendulum_omega(self.slip.gravity, terms, foot.y);
         let capture = capture_point(com.x, v.x, omega) - foot.x;
@@ -722,6 +718,16 @@ impl Gait {
         true
     }
 
+    /// The speed the commanded one ramps to: the desired one, or the stop's approach speed
+    /// while it is 0.
+    fn goal(&self) -> f64 {
+        if self.speed == 0.0 {
+            self.params.stop.approach_speed
+        } else {
+            self.speed
+        }
+    }
+
     /// Whether push episodes apply: with the measured placement (the predicted one has its own
     /// gains and a stiffer swing foot throughout).
     fn episodes(&self) -> bool {
@@ -736,6 +742,8 @@ impl Gait {
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
         let (episodes, in_episode) = (self.episodes(), self.in_episode());
+        // A speed change is no push: the CoM lags a ramping command.
+        let steady = self.commanded == self.goal();
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
         let mut com = PointReference {
@@ -751,7 +759,12 @@ impl Gait {
         let speed_error = (v.x - step.law.desired_vx).abs();
         step.recovering |= speed_error > recovery.speed_error;
         let episode = &self.params.push_episode;
-        if episodes && !step.pushed && speed_error > episode.speed_error {
+        // The pendulum's velocity now (v_x + L_c/(m h)): the CoM velocity without the swing of
+        // the angular momentum the legs and torso trade within every step.
+        let pendulum =
+            PlacementVelocity::Predicted.velocity(terms, step.foot, 0.0, self.slip.gravity);
+        let off = (pendulum - step.law.desired_vx).abs();
+        if episodes && steady && !step.pushed && off > episode.speed_error {
             step.pushed = true;
             step.law.gains = self.params.predicted_placement_gains;
         }
@@ -1246,6 +1259,24 @@ mod tests {
         let n = episode.steps as usize;
         assert_eq!(steps[..n], vec![(true, true); n][..]);
         assert_eq!(steps[n..], [(false, false); 2]);
+    }
+
+    #[test]
+    fn a_speed_change_starts_no_episode() {
+        let (mut g, start) = first_step();
+        let step = g.step.as_mut().unwrap();
+        (step.recovering, step.pushed) = (false, false);
+        let desired = step.law.desired_vx;
+        let threshold = GaitParams::default().push_episode.speed_error;
+        let fast = moving(0.0, desired + 1.1 * threshold);
+        // The commanded speed ramps to the new one from the next touchdown on: the CoM lagging
+        // it is no push.
+        let mut changed = g.clone();
+        changed.set_speed(desired + 0.5);
+        changed.update(start + 0.002, [true, false], &fast);
+        assert!(!changed.step.unwrap().pushed);
+        g.update(start + 0.002, [true, false], &fast);
+        assert!(g.step.unwrap().pushed);
     }
 
     #[test]

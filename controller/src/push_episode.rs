@@ -14,10 +14,16 @@
 //! and the swing foot a stiffer PD that follows its target: what
 //! `Config::with_predicted_placement` does for the whole walk. That option alone recovers
 //! pushes better but walks the course less often (its stiff foot catches stair corners), so
-//! it holds only from the tick the step's speed error passes
-//! [`PushEpisodeParams::speed_error`] to the end of the [`PushEpisodeParams::steps`] steps
-//! after it. The threshold lies within the touchdown errors of the course (≤ 0.23 m/s
-//! noise-free), which then get an episode too.
+//! it holds only from the tick the pendulum's velocity v_x + L_c/(m h) (the CoM velocity
+//! without the angular momentum the legs and torso trade within each step, which swings the
+//! measured one over 0.22–0.40 m/s in a steady 0.3 m/s step) lies more than
+//! [`PushEpisodeParams::speed_error`] off V_x^{n+1} to the end of the
+//! [`PushEpisodeParams::steps`] steps after it. The course's terrain errors get episodes too.
+//! A speed change starts none while the commanded speed ramps (the CoM lags it by more).
+//! Measured against episodes only after recovery steps 0.8 m/s off, with the walk's soft foot
+//! and gains [0.15, 0.03, 0.04] (docs/controller.md, "Push episodes"):
+//! `falls` over noise seeds 1–1024 walks 978 (960), `margins`' ±5 N·s falls 1 of 12 (4), and
+//! ±1 N·s at 0.3 m/s leaves 0.03–0.06 m/s from the 3rd touchdown (0.12–0.27).
 //!
 //! [`PlacementVelocity::Predicted`]: crate::placement_velocity::PlacementVelocity::Predicted
 //! [`GaitParams::predicted_placement_gains`]: crate::gait::GaitParams::predicted_placement_gains
@@ -29,8 +35,8 @@ use crate::swing_foot::Waypoint;
 /// The push episode's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PushEpisodeParams {
-    /// |V_x − V_x^{n+1}| in a step beyond which an episode starts, m/s (the large robot's is
-    /// scaled with √length, as its gains).
+    /// |v_x + L_c/(m h) − V_x^{n+1}| in a step beyond which an episode starts, m/s (the large
+    /// robot's is scaled with √length, as its gains).
     pub speed_error: f64,
     /// Steps after the one that started the episode that it lasts.
     pub steps: u32,

@@ -9,7 +9,7 @@ use slipwalk_sim::walk::{self, WalkOptions};
 #[test]
 fn the_report_lists_the_seeds_that_fall() {
     let course = scene::resolve("course").unwrap();
-    let seeds = 13..=24;
+    let seeds = 53..=64;
     let plan = FallsPlan {
         scene: course.clone(),
         runs: Runs::Noise {
@@ -48,7 +48,7 @@ fn the_report_lists_the_seeds_that_fall() {
     }
     assert!(
         !fell.is_empty(),
-        "no seed of 13-24 falls (17, 21 and 23 did when this was written): pick seeds that do"
+        "no seed of 53-64 falls (53, 57 and 64 did when this was written): pick seeds that do"
     );
     let counted: usize = report
         .counts()
