@@ -627,6 +627,9 @@ impl Gait {
         let pushed = self.step.as_ref().is_some_and(|s| s.pushed);
         self.episode_left = if pushed {
             self.params.push_episode.steps
+        } else if self.speed == 0.0 {
+            // A stop ends an episode: its steps are the stop's.
+            0
         } else {
             self.episode_left.saturating_sub(1)
         };
@@ -742,7 +745,9 @@ impl Gait {
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
         let (episodes, in_episode) = (self.episodes(), self.in_episode());
-        // A speed change is no push: the CoM lags a ramping command.
+        // A speed change is no push: the CoM lags a ramping command. In a stop only a hard
+        // push is.
+        let stopping = self.speed == 0.0;
         let steady = self.commanded == self.goal();
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
@@ -764,7 +769,12 @@ impl Gait {
         let pendulum =
             PlacementVelocity::Predicted.velocity(terms, step.foot, 0.0, self.slip.gravity);
         let off = (pendulum - step.law.desired_vx).abs();
-        if episodes && steady && !step.pushed && off > episode.speed_error {
+        let push = if stopping {
+            step.recovering && off > episode.stop_speed_error
+        } else {
+            steady && off > episode.speed_error
+        };
+        if episodes && push && !step.pushed {
             step.pushed = true;
             step.law.gains = self.params.predicted_placement_gains;
         }

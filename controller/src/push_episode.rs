@@ -19,7 +19,9 @@
 //! measured one over 0.22–0.40 m/s in a steady 0.3 m/s step) lies more than
 //! [`PushEpisodeParams::speed_error`] off V_x^{n+1} to the end of the
 //! [`PushEpisodeParams::steps`] steps after it. The course's terrain errors get episodes too.
-//! A speed change starts none while the commanded speed ramps (the CoM lags it by more).
+//! A speed change starts none while the commanded speed ramps (the CoM lags it by more), and
+//! a stop only after a hard push ([`PushEpisodeParams::stop_speed_error`]), as all episodes
+//! before.
 //! Measured against episodes only after recovery steps 0.8 m/s off, with the walk's soft foot
 //! and gains [0.15, 0.03, 0.04] (docs/controller.md, "Push episodes"):
 //! `falls` over noise seeds 1–1024 walks 978 (960), `margins`' ±5 N·s falls 1 of 12 (4), and
@@ -38,6 +40,9 @@ pub struct PushEpisodeParams {
     /// |v_x + L_c/(m h) − V_x^{n+1}| in a step beyond which an episode starts, m/s (the large
     /// robot's is scaled with √length, as its gains).
     pub speed_error: f64,
+    /// The same in a stop ([`crate::stop`]), which only a hard push interrupts, and only in a
+    /// recovery step, m/s (scaled as `speed_error`). A stop ends a running episode.
+    pub stop_speed_error: f64,
     /// Steps after the one that started the episode that it lasts.
     pub steps: u32,
     /// Factors on the swing foot's k_p and k_d in the episode.
@@ -48,6 +53,7 @@ impl Default for PushEpisodeParams {
     fn default() -> Self {
         Self {
             speed_error: 0.15,
+            stop_speed_error: 0.8,
             steps: 4,
             swing_stiffness: [4.0, 2.0],
         }
@@ -58,14 +64,15 @@ impl PushEpisodeParams {
     /// Checks that the speed error is finite and non-negative, the stiffness factors positive.
     pub fn validate(&self) -> Result<(), String> {
         let [kp, kd] = self.swing_stiffness;
-        if self.speed_error.is_finite()
-            && self.speed_error >= 0.0
+        if [self.speed_error, self.stop_speed_error]
+            .iter()
+            .all(|v| v.is_finite() && *v >= 0.0)
             && [kp, kd].iter().all(|v| v.is_finite() && *v > 0.0)
         {
             Ok(())
         } else {
             Err(format!(
-                "needs a finite speed_error >= 0 and swing_stiffness > 0, got {self:?}"
+                "needs finite speed errors >= 0 and swing_stiffness > 0, got {self:?}"
             ))
         }
     }
@@ -109,6 +116,10 @@ mod tests {
         for bad in [
             PushEpisodeParams {
                 speed_error: f64::NAN,
+                ..Default::default()
+            },
+            PushEpisodeParams {
+                stop_speed_error: -0.1,
                 ..Default::default()
             },
             PushEpisodeParams {

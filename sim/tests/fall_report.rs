@@ -69,7 +69,7 @@ fn the_report_lists_the_seeds_that_fall() {
         );
     }
     assert!(
-        md.starts_with("# Falls: course, noise seeds 13–24, 0.3 m/s"),
+        md.starts_with("# Falls: course, noise seeds 53–64, 0.3 m/s"),
         "{md}"
     );
     // A scaled noise says so in the title.

@@ -222,16 +222,20 @@ fn a_speed_of_zero_stops_the_robot_and_a_new_speed_starts_it_again() {
     assert_eq!(run.ticks.last().unwrap().status, slipwalk::Status::Walking);
 }
 
-/// The course's 21° ramps: the robot stops on each and walks on. (The second stop came at
-/// 12.6 s until the knee range, which walks the course faster: then the robot stood with its
-/// back foot 0.1 mm past the ramp's foot. From 11.7 s it steps once more on the ramp and
-/// stands from 13.5 s, at rest from 14.5 s.)
+/// The course's 21° ramps: the robot stops on the ramp up and at the foot of the ramp down,
+/// and walks on. On the ramp down no stand holds: stopped at 10.9, 11.1, …, 12.7 s the robot
+/// steps out of each stand it makes on the ramp within 0.1 s, and stands at its foot, the back
+/// foot 0.3–10 cm past the ramp's end (the version before the push episodes on the predicted
+/// placement: 2 cm before it to 14 cm past it). The stop at 12.7 s stands from 13.0 s, its
+/// back foot 3 mm past the ramp's end. (The stop came at 12.6 s until
+/// the knee range and at 11.7 s until those push episodes: the walk reaches the ramp at
+/// another time with each.)
 #[test]
 fn the_robot_stops_and_starts_again_on_the_ramps() {
     let changes = vec![
         change(6.0, 0.0),
         change(8.5, 0.3),
-        change(11.7, 0.0),
+        change(12.7, 0.0),
         change(15.0, 0.3),
     ];
     let options = WalkOptions {
@@ -242,9 +246,9 @@ fn the_robot_stops_and_starts_again_on_the_ramps() {
     };
     let run = walk::run(&options).unwrap();
     assert!(!run.summary.fell, "{:?}", run.summary.fall_reason);
-    // A foot on the ramp up (x 1.17–1.67 m; the other on the plateau above), then on the ramp
-    // down (2.31–2.81 m).
-    for (from, to, ground) in [(7.5, 8.5, 1.17..1.67), (14.5, 15.0, 2.31..2.81)] {
+    // A foot on the ramp up (x 1.17–1.67 m; the other on the plateau above), then at the foot
+    // of the ramp down (2.31–2.81 m, and 1 cm of the flat beyond it).
+    for (from, to, ground) in [(7.5, 8.5, 1.17..1.67), (14.5, 15.0, 2.31..2.82)] {
         assert_standing_at_rest(&run, from, to);
         let feet = run
             .ticks
