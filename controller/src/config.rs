@@ -171,6 +171,8 @@ impl Config {
         gait.predicted_placement_gains.k_p *= time;
         gait.push_episode.speed_error *= time;
         gait.push_episode.stop_speed_error *= time;
+        gait.push_episode.stop_gains.k_v *= time;
+        gait.push_episode.stop_gains.k_p *= time;
         gait.launch_pushed_back *= time;
         gait.stop = gait.stop.scaled(length);
         Self {
@@ -307,6 +309,8 @@ mod tests {
         let (s, l) = (small.gait.push_episode, large.gait.push_episode);
         assert!((l.speed_error / s.speed_error - expected).abs() < 1e-12);
         assert!((l.stop_speed_error / s.stop_speed_error - expected).abs() < 1e-12);
+        assert!((l.stop_gains.k_v / s.stop_gains.k_v - expected).abs() < 1e-12);
+        assert!((l.stop_gains.k_p / s.stop_gains.k_p - expected).abs() < 1e-12);
         let swing = small.gains.swing;
         assert_eq!(swing.kp, Config::paper().gains.swing.kp * 4.0);
         assert_eq!(swing.kd, Config::paper().gains.swing.kd * 2.0);

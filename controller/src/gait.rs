@@ -346,6 +346,9 @@ pub struct Gait {
     commanded: f64,
     /// Steps of a push episode still to come, this one's included once it has begun.
     episode_left: u32,
+    /// The episode began in a stop: Eq. 5 reads the measured velocity with
+    /// [`PushEpisodeParams::stop_gains`].
+    stop_episode: bool,
     /// Eq. 5's ∫V_x dt − ∫V_x^d dt since the walk started.
     position_error: f64,
     /// The last predicted step duration, s (the swing's landing time when Eq. 7 fails).
@@ -377,6 +380,7 @@ impl Gait {
             u: slip.initial_u,
             commanded: 0.0,
             episode_left: 0,
+            stop_episode: false,
             position_error: 0.0,
             duration: first_duration(&slip),
             touchdown: None,
@@ -625,10 +629,12 @@ impl Gait {
     /// reference.
     fn begin_step(&mut self, stance: Foot, terms: &ModelTerms) -> bool {
         let pushed = self.step.as_ref().is_some_and(|s| s.pushed);
+        let stopping = self.speed == 0.0;
         self.episode_left = if pushed {
+            self.stop_episode = stopping;
             self.params.push_episode.steps
-        } else if self.speed == 0.0 {
-            // A stop ends an episode: its steps are the stop's.
+        } else if stopping && !self.stop_episode {
+            // A stop ends an episode begun walking: its steps are the stop's.
             0
         } else {
             self.episode_left.saturating_sub(1)
@@ -653,7 +659,6 @@ impl Gait {
         // Eq. 5 places the foot for the commanded speed; Eq. 7 aims at what one step can reach.
         // Stopping, the robot walks at the stop's approach speed until a touchdown begins the
         // last step.
-        let stopping = self.speed == 0.0;
         let ramp = self.params.speed_ramp;
         self.commanded += (self.goal() - self.commanded).clamp(-ramp, ramp);
         let target = self.commanded;
@@ -688,6 +693,9 @@ impl Gait {
         let law = FootPlacement {
             gains: match self.params.placement_velocity {
                 PlacementVelocity::Measured if !episode => self.slip.foot,
+                PlacementVelocity::Measured if self.stop_episode => {
+                    self.params.push_episode.stop_gains
+                }
                 _ => self.params.predicted_placement_gains,
             },
             desired_vx: target,
@@ -746,9 +754,14 @@ impl Gait {
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
         let (episodes, in_episode) = (self.episodes(), self.in_episode());
         // A speed change is no push: the CoM lags a ramping command. In a stop only a hard
-        // push is.
+        // push is, and its episode reads the measured velocity.
         let stopping = self.speed == 0.0;
         let steady = self.commanded == self.goal();
+        let measured_episode = if in_episode {
+            self.stop_episode
+        } else {
+            stopping
+        };
         let step = self.step.as_mut().expect("a step is in progress");
         let s = &step.sample;
         let mut com = PointReference {
@@ -776,7 +789,11 @@ impl Gait {
         };
         if episodes && push && !step.pushed {
             step.pushed = true;
-            step.law.gains = self.params.predicted_placement_gains;
+            step.law.gains = if measured_episode {
+                episode.stop_gains
+            } else {
+                self.params.predicted_placement_gains
+            };
         }
         // A recovery step lands before the hip leaves the stance leg's reach
         // ([`RecoveryParams::landing_time`]); its landing only ever moves earlier.
@@ -790,7 +807,7 @@ impl Gait {
             }
         }
         let time_to_landing = step.swing.duration() - s.time;
-        let placement = if step.pushed || in_episode {
+        let placement = if (step.pushed || in_episode) && !measured_episode {
             PlacementVelocity::Predicted
         } else {
             self.params.placement_velocity

@@ -32,6 +32,7 @@
 
 use nalgebra::Vector2;
 
+use crate::params::FootPlacementGains;
 use crate::swing_foot::Waypoint;
 
 /// The push episode's settings.
@@ -40,9 +41,11 @@ pub struct PushEpisodeParams {
     /// |v_x + L_c/(m h) − V_x^{n+1}| in a step beyond which an episode starts, m/s (the large
     /// robot's is scaled with √length, as its gains).
     pub speed_error: f64,
-    /// The same in a stop ([`crate::stop`]), which only a hard push interrupts, and only in a
-    /// recovery step, m/s (scaled as `speed_error`). A stop ends a running episode.
+    /// The same in a stop ([`crate::stop`]), where only a recovery step starts an episode,
+    /// m/s (scaled as `speed_error`). A stop ends an episode begun walking.
     pub stop_speed_error: f64,
+    /// Eq. 5's gains in an episode begun in a stop, on the measured velocity.
+    pub stop_gains: FootPlacementGains,
     /// Steps after the one that started the episode that it lasts.
     pub steps: u32,
     /// Factors on the swing foot's k_p and k_d in the episode.
@@ -54,6 +57,11 @@ impl Default for PushEpisodeParams {
         Self {
             speed_error: 0.15,
             stop_speed_error: 0.8,
+            stop_gains: FootPlacementGains {
+                k_v: 0.15,
+                k_p: 0.03,
+                k_i: 0.04,
+            },
             steps: 4,
             swing_stiffness: [4.0, 2.0],
         }
@@ -64,7 +72,8 @@ impl PushEpisodeParams {
     /// Checks that the speed error is finite and non-negative, the stiffness factors positive.
     pub fn validate(&self) -> Result<(), String> {
         let [kp, kd] = self.swing_stiffness;
-        if [self.speed_error, self.stop_speed_error]
+        let g = &self.stop_gains;
+        if [self.speed_error, self.stop_speed_error, g.k_v, g.k_p, g.k_i]
             .iter()
             .all(|v| v.is_finite() && *v >= 0.0)
             && [kp, kd].iter().all(|v| v.is_finite() && *v > 0.0)
@@ -72,7 +81,7 @@ impl PushEpisodeParams {
             Ok(())
         } else {
             Err(format!(
-                "needs finite speed errors >= 0 and swing_stiffness > 0, got {self:?}"
+                "needs finite speed errors and gains >= 0 and swing_stiffness > 0, got {self:?}"
             ))
         }
     }
