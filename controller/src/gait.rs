@@ -344,6 +344,8 @@ pub struct Gait {
     /// The commanded speed of the next touchdown, m/s: set by the start-up push, then ramped
     /// toward `speed` (toward the stop's approach speed while `speed` is 0).
     commanded: f64,
+    /// Touchdowns since the commanded speed last changed.
+    steady_steps: u32,
     /// Steps of a push episode still to come, this one's included once it has begun.
     episode_left: u32,
     /// The episode began in a stop: Eq. 5 reads the measured velocity with
@@ -379,6 +381,7 @@ impl Gait {
             steps: 0,
             u: slip.initial_u,
             commanded: 0.0,
+            steady_steps: 0,
             episode_left: 0,
             stop_episode: false,
             position_error: 0.0,
@@ -607,6 +610,7 @@ impl Gait {
         self.launch_velocity = 0.0;
         self.settle = None;
         self.commanded = self.params.launch_speed.min(self.speed);
+        self.steady_steps = 0;
         self.episode_left = 0;
         self.position_error = 0.0;
         self.u = self.slip.initial_u;
@@ -660,7 +664,13 @@ impl Gait {
         // Stopping, the robot walks at the stop's approach speed until a touchdown begins the
         // last step.
         let ramp = self.params.speed_ramp;
+        let before = self.commanded;
         self.commanded += (self.goal() - self.commanded).clamp(-ramp, ramp);
+        self.steady_steps = if self.commanded == before {
+            self.steady_steps.saturating_add(1)
+        } else {
+            0
+        };
         let target = self.commanded;
         let omega = pendulum_omega(self.slip.gravity, terms, foot.y);
         let capture = capture_point(com.x, v.x, omega) - foot.x;
@@ -753,10 +763,12 @@ impl Gait {
     /// The single-support command: CoM on the SLIP reference, swing foot on its way to ζ_x.
     fn step_command(&mut self, terms: &ModelTerms) -> WbcCommand {
         let (episodes, in_episode) = (self.episodes(), self.in_episode());
-        // A speed change is no push: the CoM lags a ramping command. In a stop only a hard
-        // push is, and its episode reads the measured velocity.
+        // A speed change is no push: the CoM lags a ramping command, and follows it within
+        // [`PushEpisodeParams::settle_steps`]. In a stop only a hard push is, and its episode
+        // reads the measured velocity.
         let stopping = self.speed == 0.0;
-        let steady = self.commanded == self.goal();
+        let steady = self.commanded == self.goal()
+            && self.steady_steps >= self.params.push_episode.settle_steps;
         let measured_episode = if in_episode {
             self.stop_episode
         } else {

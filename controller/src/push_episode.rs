@@ -48,6 +48,9 @@ pub struct PushEpisodeParams {
     pub stop_gains: FootPlacementGains,
     /// Steps after the one that started the episode that it lasts.
     pub steps: u32,
+    /// Touchdowns after a change of the commanded speed before an episode may start: the CoM
+    /// follows the command within about three steps (§4.1).
+    pub settle_steps: u32,
     /// Factors on the swing foot's k_p and k_d in the episode.
     pub swing_stiffness: [f64; 2],
 }
@@ -63,6 +66,7 @@ impl Default for PushEpisodeParams {
                 k_i: 0.04,
             },
             steps: 4,
+            settle_steps: 3,
             swing_stiffness: [4.0, 2.0],
         }
     }

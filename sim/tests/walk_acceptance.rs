@@ -87,9 +87,10 @@ fn course_20_s_without_falling() {
 }
 
 #[test]
-#[ignore = "measured: 20 s without a fall, but ends at x = 5.77 m (mean 0.299 m/s) with a max \
-            touchdown speed error of 0.233 m/s (at the foot of the ramp up; 81 of 84 \
-            touchdowns within 0.16 m/s, 34 within 0.04); before the knee range 5.46 m, 0.504"]
+#[ignore = "measured: 20 s without a fall, but ends at x = 5.74 m with a max touchdown speed \
+            error of 0.145 m/s (on the ramp up; all 85 touchdowns within 0.16 m/s, 72 within \
+            0.1, 39 within 0.04); 5.77 m and 0.233 before the push episodes on the predicted \
+            placement, 5.46 m and 0.504 before the knee range"]
 fn course_at_0_3() {
     let run = walk("course", 0.3, |_| {});
     assert_walked(&run);
@@ -104,9 +105,9 @@ fn course_at_0_3() {
 }
 
 #[test]
-#[ignore = "measured: 4 of the 12 ±5 N·s cases fall (0.1 and 0.3 m/s); the 8 that walk leave \
-            touchdown speed errors of 0.14-0.61 m/s from the 3rd touchdown on, and even ±1 N·s \
-            0.09-0.27 m/s (`slipwalk margins`)"]
+#[ignore = "measured: 1 of the 12 ±5 N·s cases falls (0.1 and 0.3 m/s); the 11 that walk leave \
+            touchdown speed errors of 0.03-0.58 m/s from the 3rd touchdown on (1 within 0.05), \
+            and ±1 N·s 0.03-0.09 m/s (5 of 12 within 0.05; `slipwalk margins`)"]
 fn pushes_in_single_support() {
     for speed in [0.1, 0.3] {
         assert_pushes_recovered(speed, 5.0, PlacementVelocity::Measured);
@@ -140,8 +141,9 @@ fn push_cases(speed: f64, magnitude: f64, placement: PlacementVelocity) -> Vec<P
 }
 
 /// The recovery steps' floor (README "Margins"): no fall of the 12 ±4 N·s cases with either
-/// placement (±5 N·s: 4 fall with either). With the default placement ±4 N·s: 1 fell before the
-/// push episode, ±3 N·s: 1 before a late recovery step's foot kept within the leg's reach
+/// placement (±5 N·s: 1 falls with the default, 4 with the predicted one; 4 with the default
+/// before the push episodes on the predicted placement). With the default placement ±4 N·s: 1
+/// fell before the first push episode, ±3 N·s: 1 before a late recovery step's foot kept within the leg's reach
 /// behind the hip; with the predicted one, 3 of the ±4 N·s before the recovery step's timing
 /// and lowering delay.
 #[test]
@@ -153,8 +155,8 @@ fn recovery_steps_keep_pushed_robots_standing() {
     }
 }
 
-/// A floor under the robustness against where the feet land, with exact sensors: 34 of the 36
-/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 68 of the 72 of 1 mm);
+/// A floor under the robustness against where the feet land, with exact sensors: 35 of the 36
+/// starts shifted by 0, 2, …, 70 mm walk the 20 s (`falls --shifts 36`; 69 of the 72 of 1 mm);
 /// a change that drops it below 24 (two standard deviations of an 80 % rate) fails here.
 #[test]
 fn course_from_shifted_starts_mostly_walks() {
@@ -178,10 +180,12 @@ fn course_from_shifted_starts_mostly_walks() {
 }
 
 /// Criterion 4 on noise seeds 1–16 (fixed before the unloaded-stance torque scale that made
-/// all of them walk), with the knees flexed throughout. Not every seed walks: 231 of seeds
-/// 1–256 do, 960 of 1–1024 (`falls --seeds 256 [--first N]`). Before the knee range all 16
-/// walked, 943 of 1–1024, but on a knee bent backward from the stairs down on (README,
-/// "The knees"); with it seed 10 falls on the ramp up, so the test allows one fall.
+/// all of them walk), with the knees flexed throughout. All 16 walk, but not every seed does:
+/// 250 of seeds 1–256, 978 of 1–1024 (`falls --seeds 256 [--first N]`). Before the knee range
+/// all 16 walked, 943 of 1–1024, but on a knee bent backward from the stairs down on (README,
+/// "The knees"); with it, until the push episodes on the predicted placement, seed 10 fell on
+/// the ramp up (960 of 1–1024). The test allows one fall: a chaotic loop that walks 95 % of
+/// its seeds loses two or more of 16 in about one change of six.
 #[test]
 fn course_with_noise() {
     let runs: Vec<(u64, WalkRun)> = (1..=16)
