@@ -1254,11 +1254,13 @@ mod tests {
         let (mut g, start) = first_step();
         let params = GaitParams::default();
         let (episode, predicted) = (params.push_episode, params.predicted_placement_gains);
-        // `first_step` hands over far above the desired speed: start from a calm step.
+        // `first_step` hands over far above the desired speed: start from a calm step of a
+        // walk whose command has settled.
         let step = g.step.as_mut().unwrap();
         (step.recovering, step.pushed) = (false, false);
         step.law.gains = g.slip.foot;
         let (walk_gains, desired) = (step.law.gains, step.law.desired_vx);
+        g.steady_steps = episode.settle_steps;
         // A speed error below the episode's keeps the walk's gains.
         let mut t = start + 0.002;
         g.update(
@@ -1301,13 +1303,19 @@ mod tests {
     }
 
     #[test]
-    fn a_speed_change_starts_no_episode() {
+    fn a_speed_change_starts_no_episode_until_the_com_has_followed_it() {
         let (mut g, start) = first_step();
         let step = g.step.as_mut().unwrap();
         (step.recovering, step.pushed) = (false, false);
         let desired = step.law.desired_vx;
-        let threshold = GaitParams::default().push_episode.speed_error;
-        let fast = moving(0.0, desired + 1.1 * threshold);
+        let episode = GaitParams::default().push_episode;
+        let fast = moving(0.0, desired + 1.1 * episode.speed_error);
+        // The first step's command has just changed (from the start-up push's speed): the CoM
+        // is still following it.
+        let mut fresh = g.clone();
+        fresh.update(start + 0.002, [true, false], &fast);
+        assert!(!fresh.step.unwrap().pushed);
+        g.steady_steps = episode.settle_steps;
         // The commanded speed ramps to the new one from the next touchdown on: the CoM lagging
         // it is no push.
         let mut changed = g.clone();
