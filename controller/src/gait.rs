@@ -42,9 +42,9 @@
 //!   the hip than the leg reaches ([`crate::recovery_step`]).
 //! - **Push episode** (measured placement): from the tick the pendulum's velocity lies
 //!   [`PushEpisodeParams::speed_error`] off the desired one (not while the commanded speed
-//!   ramps) to the end of the [`PushEpisodeParams::steps`] steps after it, Eq. 5 reads the
-//!   predicted velocity with its gains and the swing foot a stiffer PD
-//!   ([`crate::push_episode`]).
+//!   ramps, nor [`PushEpisodeParams::settle_steps`] touchdowns after) to the end of the
+//!   [`PushEpisodeParams::steps`] steps after it, Eq. 5 reads the predicted velocity with its
+//!   gains and the swing foot a stiffer PD ([`crate::push_episode`]).
 //! - **Stop** ([`crate::stop`]): with the desired speed 0 the commanded one ramps to
 //!   [`StopParams::approach_speed`], and a touchdown at [`StopParams::speeds`] whose capture
 //!   point lies [`StopParams::capture_ahead`] ahead of the stance foot makes its step the last;

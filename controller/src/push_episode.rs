@@ -14,18 +14,21 @@
 //! and the swing foot a stiffer PD that follows its target: what
 //! `Config::with_predicted_placement` does for the whole walk. That option alone recovers
 //! pushes better but walks the course less often (its stiff foot catches stair corners), so
-//! it holds only from the tick the pendulum's velocity v_x + L_c/(m h) (the CoM velocity
-//! without the angular momentum the legs and torso trade within each step, which swings the
-//! measured one over 0.22–0.40 m/s in a steady 0.3 m/s step) lies more than
+//! an episode holds only from the tick the pendulum's velocity v_x + L_c/(m h) lies more than
 //! [`PushEpisodeParams::speed_error`] off V_x^{n+1} to the end of the
-//! [`PushEpisodeParams::steps`] steps after it. The course's terrain errors get episodes too.
-//! A speed change starts none while the commanded speed ramps (the CoM lags it by more), and
-//! a stop only after a hard push ([`PushEpisodeParams::stop_speed_error`]), as all episodes
-//! before.
-//! Measured against episodes only after recovery steps 0.8 m/s off, with the walk's soft foot
-//! and gains [0.15, 0.03, 0.04] (docs/controller.md, "Push episodes"):
-//! `falls` over noise seeds 1–1024 walks 978 (960), `margins`' ±5 N·s falls 1 of 12 (4), and
-//! ±1 N·s at 0.3 m/s leaves 0.03–0.06 m/s from the 3rd touchdown (0.12–0.27).
+//! [`PushEpisodeParams::steps`] steps after it. (That velocity leaves out the angular
+//! momentum the legs and torso trade within each step, which swings the measured one over
+//! 0.22–0.40 m/s in a steady 0.3 m/s step.) The course's terrain errors get episodes too.
+//! - **Speed changes** start none: not while the commanded speed ramps (the CoM lags it by
+//!   more), nor for [`PushEpisodeParams::settle_steps`] touchdowns after.
+//! - **Stops:** a stop ends an episode begun walking. In a stop only a hard push
+//!   ([`PushEpisodeParams::stop_speed_error`]) starts one, on the measured velocity with
+//!   [`PushEpisodeParams::stop_gains`], as all episodes did before.
+//!
+//! Measured against those earlier episodes (docs/controller.md, "Push episodes on the
+//! predicted placement"): `falls` over noise seeds 1–1024 walks 978 (960), `margins`'
+//! ±5 N·s falls 1 of 12 (4), and ±1 N·s at 0.3 m/s leaves 0.03–0.06 m/s from the 3rd
+//! touchdown (0.12–0.27 m/s).
 //!
 //! [`PlacementVelocity::Predicted`]: crate::placement_velocity::PlacementVelocity::Predicted
 //! [`GaitParams::predicted_placement_gains`]: crate::gait::GaitParams::predicted_placement_gains
